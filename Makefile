@@ -1,0 +1,49 @@
+# pullin: reproduce Kadyrov et al., "Periodic solutions and the avoidance of pull-in instability
+# in non-autonomous MEMS". `make help` lists the targets.
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+PYTHON ?= python3.11
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+UV_VERSION := 0.13.15
+
+# numba compiles once and caches in the project, not in site-packages
+export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
+export MPLBACKEND := Agg
+export PYTHONHASHSEED := 0
+
+.PHONY: help env test bench lint lock clean
+
+help: ## list the targets
+	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk -F':.*?## ' '{printf "  make %-8s %s\n", $$1, $$2}'
+
+env: $(STAMP) ## create .venv from environment.lock (hash-checked) and install pullin; redone when the lock changes
+
+$(STAMP): environment.lock pyproject.toml
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps -r environment.lock
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(PY) -c "import numba, numpy, pullin; print('env ok: numba', numba.__version__, 'numpy', numpy.__version__)"
+	touch $@
+
+test: env ## run the test suite (small grids; builds the env first)
+	$(PY) -m pytest
+
+bench: env ## time scan against a plain numba RK4 loop and scipy solve_ivp (ratios, one run)
+	$(PY) -m pullin.bench
+
+lint: env ## ruff check and format check
+	$(VENV)/bin/ruff check src tests
+	$(VENV)/bin/ruff format --check src tests
+
+lock: requirements.in ## regenerate environment.lock from requirements.in (Python 3.11, Linux, with hashes)
+	$(PYTHON) -m venv build/locktools
+	build/locktools/bin/pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
+	build/locktools/bin/uv pip compile requirements.in --python-version 3.11 \
+	  --python-platform x86_64-unknown-linux-gnu --generate-hashes --quiet -o environment.lock
+
+clean: ## remove the env, build outputs and numba's cache
+	rm -rf $(VENV) build .numba_cache .pytest_cache .ruff_cache src/*.egg-info

@@ -1,0 +1,96 @@
+"""``make bench``: the same ensemble timed three ways in one run, reported as ratios.
+
+Workload (issue 2): a 100 x 100 grid over (-0.4, 0.55) x (-0.4, 0.4) at (alpha, Vd, f, omega, c)
+= (0.5, 0.01, 0.3, 1.3, 0) for 500 periods. ``scan`` (all cores) against a plain numba RK4 loop
+(one trajectory at a time, cos() in the right-hand side, the same steps per period, the same
+stopping rules) on the whole grid, and SciPy's solve_ivp DOP853 on a sample, extrapolated.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numba
+import numpy as np
+
+from .integrate import DEFAULT_STEPS_PER_PERIOD, Fate, scan
+from .model import Params, fate_thresholds
+from .reference import dop853_fate, rk4_fates
+
+FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 15.0, 1000.0, 0.005
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--grid", type=int, default=100)
+    ap.add_argument("--periods", type=int, default=500)
+    ap.add_argument("--steps", type=int, default=DEFAULT_STEPS_PER_PERIOD)
+    ap.add_argument("--scipy-sample", type=int, default=16)
+    args = ap.parse_args(argv)
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
+    xg, vg = np.meshgrid(np.linspace(-0.4, 0.55, args.grid), np.linspace(-0.4, 0.4, args.grid))
+    x0, v0 = xg.ravel(), vg.ravel()
+    n, P, N = x0.size, args.periods, args.steps
+    pull_x, esc_x = fate_thresholds(p)
+    work = n * P * N  # trajectory-steps of the grid at full horizon
+
+    scan(p, x0[:4], v0[:4], 1, steps_per_period=N)  # compile (or load from cache)
+    rk4_fates(
+        x0[:2], v0[:2], 1, N, p.period, p.alpha, p.cubic, p.c, p.Vd, p.f, p.omega, pull_x, esc_x
+    )
+
+    t0 = time.perf_counter()
+    res = scan(p, x0, v0, P, steps_per_period=N, progress=False)
+    t_scan = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    rk_fate, rk_steps = rk4_fates(
+        x0, v0, P, N, p.period, p.alpha, p.cubic, p.c, p.Vd, p.f, p.omega, pull_x, esc_x
+    )
+    t_rk4 = time.perf_counter() - t0
+
+    rng = np.random.default_rng(20261214)
+    sample = rng.choice(n, size=args.scipy_sample, replace=False)
+    t0 = time.perf_counter()
+    sp_fate = np.array([dop853_fate(p, x0[i], v0[i], P, pull_x, esc_x)[0] for i in sample])
+    t_scipy = (time.perf_counter() - t0) * n / sample.size
+
+    frac_scan = res.bounded_fraction
+    frac_rk4 = float(np.mean(rk_fate == Fate.BOUNDED))
+    frac_sp = float(np.mean(sp_fate == Fate.BOUNDED))
+    agree_sp = float(np.mean(sp_fate == res.fate.ravel()[sample]))
+    r_rk4, r_sp = t_rk4 / t_scan, t_scipy / t_scan
+    ok = r_rk4 >= FLOOR_RK4 and r_sp >= FLOOR_SCIPY and abs(frac_scan - frac_rk4) <= FLOOR_FRACTION
+
+    print(
+        f"workload: {args.grid}x{args.grid} grid, {P} periods, {N} steps/period, "
+        f"{numba.get_num_threads()} threads for scan; RK4 and DOP853 serial"
+    )
+    print(f"{'method':<34}{'wall s':>10}{'ns/traj-step':>14}{'bounded':>10}")
+    rows = [
+        ("scan (bm4 splitting, tiles)", t_scan, frac_scan),
+        ("plain numba RK4 loop", t_rk4, frac_rk4),
+        (f"scipy DOP853 (x{n // sample.size} from {sample.size})", t_scipy, frac_sp),
+    ]
+    for name, t, fr in rows:
+        print(f"{name:<34}{t:>10.2f}{t / work * 1e9:>14.2f}{fr:>10.4f}")
+    print(
+        f"steps actually taken: scan and RK4 stop at the fate; RK4 took "
+        f"{rk_steps.sum() / work:.3f} of the full-horizon steps"
+    )
+    print(
+        f"speed-up of scan: {r_rk4:.1f}x the RK4 loop (floor {FLOOR_RK4:g}x), "
+        f"{r_sp:.0f}x scipy (floor {FLOOR_SCIPY:g}x)"
+    )
+    print(
+        f"bounded fraction: scan {frac_scan:.4f}, RK4 {frac_rk4:.4f} (|diff| "
+        f"{abs(frac_scan - frac_rk4):.4f}, floor {FLOOR_FRACTION}); labels on the scipy "
+        f"sample agree {agree_sp:.1%}"
+    )
+    print("bench floors met" if ok else "BENCH FLOORS NOT MET")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
