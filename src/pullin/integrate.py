@@ -86,6 +86,18 @@ class Tables:
     drift_g: np.ndarray
     drift_e: np.ndarray
 
+    def packed(self) -> tuple:
+        """The tables as the tuple the kernels take."""
+        return (
+            self.kick0_w,
+            self.kick0_V2,
+            self.kick_w,
+            self.kick_V2,
+            self.drift_g,
+            self.drift_e,
+            self.stages,
+        )
+
 
 def tables(params: Params, steps_per_period: int, scheme: str = "bm4") -> Tables:
     """Tabulate ``scheme`` for one period of ``params`` with N = ``steps_per_period`` steps."""
@@ -120,27 +132,12 @@ def _check_int(name: str, value, minimum: int) -> int:
 
 
 @njit(cache=True, inline="always")
-def _kick_drift_pairs(
-    xl,
-    vl,
-    amp,
-    code,
-    when,
-    m,
-    step0,
-    kick0_w,
-    kick0_V2,
-    kick_w,
-    kick_V2,
-    drift_g,
-    drift_e,
-    s,
-    alpha,
-    cubic,
-    x_pull,
-    x_esc,
-):
-    """Advance lanes 0..m-1 of (xl, vl) by one period; label fates at every step end."""
+def _kick_drift_pairs(xl, vl, amp, code, when, m, step0, tab, model):
+    """Advance lanes 0..m-1 of (xl, vl) by one period; label fates at every step end.
+
+    tab = Tables.packed(), model = (alpha, cubic, pull_in_x, escape_x)."""
+    kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
+    alpha, cubic, x_pull, x_esc = model
     for j in range(m):
         vl[j] += kick0_w * force(xl[j], kick0_V2, alpha, cubic)
     for i in range(kick_w.size):
@@ -171,28 +168,7 @@ def _kick_drift_pairs(
 
 @njit(parallel=True, cache=True)
 def _scan_kernel(
-    x,
-    v,
-    amp,
-    fate,
-    when,
-    active,
-    n_periods,
-    period0,
-    steps,
-    kick0_w,
-    kick0_V2,
-    kick_w,
-    kick_V2,
-    drift_g,
-    drift_e,
-    s,
-    alpha,
-    cubic,
-    x_pull,
-    x_esc,
-    tile,
-    record,
+    x, v, amp, fate, when, active, n_periods, period0, steps, tab, model, tile, record
 ):
     """Advance the trajectories ``active`` by n_periods, in place, tile by tile in parallel.
 
@@ -219,26 +195,7 @@ def _scan_kernel(
             if m == 0:
                 break
             step0 = (period0 + p) * steps
-            _kick_drift_pairs(
-                xl,
-                vl,
-                al,
-                code,
-                wl,
-                m,
-                step0,
-                kick0_w,
-                kick0_V2,
-                kick_w,
-                kick_V2,
-                drift_g,
-                drift_e,
-                s,
-                alpha,
-                cubic,
-                x_pull,
-                x_esc,
-            )
+            _kick_drift_pairs(xl, vl, al, code, wl, m, step0, tab, model)
             k = 0
             for j in range(m):
                 gi = idx[j]
@@ -263,24 +220,11 @@ def _scan_kernel(
 
 
 @njit(cache=True)
-def _map_jacobian_kernel(
-    x,
-    v,
-    n_periods,
-    kick0_w,
-    kick0_V2,
-    kick_w,
-    kick_V2,
-    drift_g,
-    drift_e,
-    s,
-    alpha,
-    cubic,
-    x_pull,
-    x_esc,
-):
+def _map_jacobian_kernel(x, v, n_periods, tab, model):
     """P^n(x, v) and its Jacobian: the tangent map of the splitting, i.e. the same splitting
     applied to the variational equations. Returns (x, v, J, fate code)."""
+    kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
+    alpha, cubic, x_pull, x_esc = model
     j00, j01, j10, j11 = 1.0, 0.0, 0.0, 1.0
     for _ in range(n_periods):
         dfx = force_derivative(x, kick0_V2, alpha, cubic)
@@ -395,6 +339,8 @@ def _run(
     show = work > PROGRESS_WORK if progress is None else bool(progress)
     # chunks of periods: the progress bar moves and finished trajectories leave the ensemble
     chunk = max(1, min(periods, int(2e8 // max(1, n * steps_per_period)) or 1))
+    packed = tab.packed()
+    model = (params.alpha, params.cubic, pull_in_x, escape_x)
     done = 0
     with tqdm(total=periods, unit="period", disable=not show, desc="scan", leave=False) as bar:
         while done < periods:
@@ -413,17 +359,8 @@ def _run(
                 k,
                 done,
                 steps_per_period,
-                tab.kick0_w,
-                tab.kick0_V2,
-                tab.kick_w,
-                tab.kick_V2,
-                tab.drift_g,
-                tab.drift_e,
-                tab.stages,
-                params.alpha,
-                params.cubic,
-                pull_in_x,
-                escape_x,
+                packed,
+                model,
                 TILE,
                 record,
             )
@@ -532,22 +469,8 @@ def map_jacobian(
     (x0,), (v0,) = _initial_conditions([x], [v])
     tab = tables(params, steps_per_period, scheme)
     pull_in_x, escape_x = _thresholds(params, pull_in_x, escape_x)
-    xn, vn, jac, code = _map_jacobian_kernel(
-        float(x0),
-        float(v0),
-        n,
-        tab.kick0_w,
-        tab.kick0_V2,
-        tab.kick_w,
-        tab.kick_V2,
-        tab.drift_g,
-        tab.drift_e,
-        tab.stages,
-        params.alpha,
-        params.cubic,
-        pull_in_x,
-        escape_x,
-    )
+    model = (params.alpha, params.cubic, pull_in_x, escape_x)
+    xn, vn, jac, code = _map_jacobian_kernel(float(x0), float(v0), n, tab.packed(), model)
     if code != 0:
         raise ValueError(
             f"P^{n} is undefined at (x, v) = ({x}, {v}): the trajectory "
