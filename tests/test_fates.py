@@ -79,3 +79,13 @@ def test_linear_spring_never_escapes():
     xg, vg = np.meshgrid(np.linspace(-3, 0.5, 20), np.linspace(-1, 1, 20))
     res = scan(p, xg, vg, 20)
     assert not np.any(res.fate == Fate.ESCAPED) and np.any(res.fate == Fate.PULL_IN)
+
+
+def test_singularity_gives_labels_not_nan(paper):
+    """Starting past the threshold, or crossing x = 1 within one step at high speed, gives
+    PULL_IN with finite outputs: the force is evaluated at x clipped below the plate."""
+    res = scan(paper, [0.97, 0.9, 0.999999, -0.3], [0.0, 50.0, 1e3, -40.0], 5)
+    assert list(res.fate) == [Fate.PULL_IN, Fate.PULL_IN, Fate.PULL_IN, Fate.ESCAPED]
+    assert list(res.exit_period) == [0, 1, 0, 1]
+    for name in ("x", "v", "amplitude"):
+        assert np.isfinite(getattr(res, name)).all()

@@ -182,7 +182,7 @@ class GeneralModel:
         return np.array([v, -self.damping * v - self.h(x) + self.voltage(t) ** 2 / (1 - x) ** 2])
 
     def voltage_extrema(self, samples: int = 4097) -> tuple[float, float]:
-        """(V_m, V_M) = (min |V|, max |V|) over one period, sampled, then refined."""
+        """(V_m, V_M) = (min |V|, max |V|) over one period, sampled at ``samples`` points."""
         t = np.linspace(0.0, self.period, samples)
         a = np.abs(np.vectorize(self.voltage)(t))
         return float(a.min()), float(a.max())
