@@ -338,7 +338,7 @@ def _run(
     work = float(n) * periods * steps_per_period
     show = work > PROGRESS_WORK if progress is None else bool(progress)
     # chunks of periods: the progress bar moves and finished trajectories leave the ensemble
-    chunk = max(1, min(periods, int(2e8 // max(1, n * steps_per_period)) or 1))
+    chunk = max(1, min(periods, int(2e8 // (n * steps_per_period))))
     packed = tab.packed()
     model = (params.alpha, params.cubic, pull_in_x, escape_x)
     done = 0
