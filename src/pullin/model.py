@@ -13,6 +13,7 @@ SciPy.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, fields
@@ -286,6 +287,7 @@ def _leftmost_root(g: Callable[[float], float], xs: np.ndarray) -> float:
     return brentq(g, xs[i], xs[i + 1], xtol=1e-14)
 
 
+@functools.lru_cache(maxsize=1024)
 def fate_thresholds(params: Params) -> tuple[float, float]:
     """(pull_in_x, escape_x): a trajectory is PULL_IN once x >= pull_in_x, ESCAPED once
     x <= escape_x with v <= 0.
