@@ -9,23 +9,12 @@ from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
-from scipy.optimize import brentq
+
+from .model import real_roots
 
 # grid on (-inf, 1): geometric towards -inf, fine on [0, 1), stopping short of the plate
 _LEFT = -np.geomspace(1e6, 1e-9, 4000)
 _RIGHT = np.linspace(0.0, 1.0 - 1e-9, 8001)
-
-
-def real_roots(g: Callable[[np.ndarray], np.ndarray], xs: np.ndarray) -> np.ndarray:
-    """Roots of a continuous g on the increasing grid xs: exact zeros at grid points and every
-    sign change refined by Brent's method (xtol 1e-14). Tangential roots between grid points
-    are not seen."""
-    gs = np.asarray(g(xs), dtype=float)
-    roots = list(xs[gs == 0])
-    sign = np.sign(gs)
-    for i in np.nonzero(sign[:-1] * sign[1:] < 0)[0]:
-        roots.append(brentq(lambda x: float(g(np.asarray(x))), xs[i], xs[i + 1], xtol=1e-14))
-    return np.unique(np.array(roots, dtype=float))
 
 
 class Verdict(Enum):

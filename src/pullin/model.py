@@ -277,14 +277,16 @@ class DimensionalParams:
         )
 
 
-def _leftmost_root(g: Callable[[float], float], xs: np.ndarray) -> float:
-    """Smallest root of g on the increasing grid xs (sign-change scan, then Brent); nan if none."""
-    gs = g(xs)
-    change = np.nonzero(np.sign(gs[:-1]) != np.sign(gs[1:]))[0]
-    if change.size == 0:
-        return math.nan
-    i = change[0]
-    return brentq(g, xs[i], xs[i + 1], xtol=1e-14)
+def real_roots(g: Callable[[np.ndarray], np.ndarray], xs: np.ndarray) -> np.ndarray:
+    """Roots of a continuous g on the increasing grid xs, sorted: exact zeros at grid points and
+    every sign change refined by Brent's method (xtol 1e-14). Tangential roots between grid
+    points are not seen."""
+    gs = np.asarray(g(xs), dtype=float)
+    roots = list(xs[gs == 0])
+    sign = np.sign(gs)
+    for i in np.nonzero(sign[:-1] * sign[1:] < 0)[0]:
+        roots.append(brentq(lambda x: float(g(np.asarray(x))), xs[i], xs[i + 1], xtol=1e-14))
+    return np.unique(np.array(roots, dtype=float))
 
 
 @functools.lru_cache(maxsize=1024)
@@ -312,17 +314,16 @@ def fate_thresholds(params: Params) -> tuple[float, float]:
     escape_x = -math.inf
     # g -> +inf as x -> -inf iff the leading term of h is positive there: alpha x^2 (cubic = 0)
     if (cubic == 0 and alpha > 0) or cubic < 0:
-        root = _leftmost_root(g_escape, -np.geomspace(1e6, 1e-9, 20_000))
-        if math.isfinite(root):
-            escape_x = root - 1e-3 * abs(root)
+        roots = real_roots(g_escape, -np.geomspace(1e6, 1e-9, 20_000))
+        if roots.size:
+            escape_x = float(roots[0] - 1e-3 * abs(roots[0]))
     pull_in_x = DEFAULT_PULL_IN_X
     if vm2 > 0:
 
         def g_pull(x):
             return restoring_force(np.asarray(x, dtype=float), alpha, cubic) * (1 - x) ** 2 - vm2
 
-        xs = np.linspace(0.0, 1.0, 20001)[:-1]
-        above = np.nonzero(g_pull(xs) >= 0)[0]
-        x_u = 0.0 if above.size == 0 else xs[min(above[-1] + 1, xs.size - 1)]
+        roots = real_roots(g_pull, np.linspace(0.0, 1.0, 20001)[:-1])
+        x_u = float(roots[-1]) if roots.size else 0.0
         pull_in_x = min(pull_in_x, float(x_u) + 1e-4)
     return pull_in_x, escape_x
