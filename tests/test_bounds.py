@@ -1,16 +1,25 @@
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
+from pullin import Params
 from pullin.bounds import (
     Verdict,
     a_alpha,
+    free_period,
     pull_in_sufficient_lambda,
+    range_bound,
     sknw19_lambda_squared,
     theorem_2_1,
+    upper_amplitude_bound,
 )
+from pullin.integrate import trajectory
 from pullin.model import restoring_force
+from pullin.orbits import find_orbit
+from pullin.reference import rhs
+from pullin.thresholds import pull_in_voltage
 
 ALPHAS = [1e-8, 1e-3, 0.1, 0.5, 0.99, 1.0, 1.01, 2.0, 5.0, 20.0]
 
@@ -71,3 +80,63 @@ def test_pull_in_lemma_needs_small_delta():
     assert pull_in_sufficient_lambda(0.5, 0.2) == pytest.approx(np.sqrt(1.5) / 0.8)
     with pytest.raises(ValueError, match=r"delta = 30\.0 is out of range"):
         pull_in_sufficient_lambda(0.5, 30.0)
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.5, 2.0])
+def test_step_voltage_pull_in_by_simulation_equals_sknw19(alpha):
+    """delta = c = 0 from rest: bisection on the engine's fates reproduces SKNW19's bound."""
+    lam = pull_in_voltage(alpha, 0.0, 1.3, periods=20, lam_max=0.5, grid=25, rtol=1e-10)
+    assert_allclose(lam**2, sknw19_lambda_squared(alpha), rtol=1e-8)
+
+
+def test_pull_in_voltage_with_ac_lies_between_the_bounds():
+    lam = pull_in_voltage(0.5, 0.3, 1.3, periods=50, lam_max=1.0, grid=50, rtol=1e-6)
+    # Theorem 3.1 guarantees a periodic solution below, the pull-in lemma forces pull-in above
+    assert np.sqrt(a_alpha(0.5)) / 1.3 < lam < pull_in_sufficient_lambda(0.5, 0.3)
+    assert pull_in_voltage(0.5, 0.3, 1.3, periods=5, lam_max=0.05, grid=5) == np.inf
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.5, 3.0])
+@pytest.mark.parametrize("fraction", [1e-4, 0.5, 0.99])
+def test_free_period_against_dop853_events(alpha, fraction):
+    lam = np.sqrt(fraction * sknw19_lambda_squared(alpha))
+    period = free_period(alpha, lam)
+    p = Params(alpha=alpha, Vd=lam, f=0.0, omega=1.0)
+
+    def upward(t, y):
+        return y[1]
+
+    upward.direction = 1
+    sol = solve_ivp(rhs(p), (0, 30), [0, 0], "DOP853", rtol=1e-12, atol=1e-14, events=upward)
+    t_events = sol.t_events[0]
+    assert_allclose(t_events[1] - t_events[0], period, rtol=1e-9)
+    assert period >= 2 * np.pi > np.pi  # the lemma's T >= pi holds with a factor 2 to spare
+    assert_allclose(free_period(alpha, lam, nodes=200), period, rtol=1e-13)
+
+
+def test_free_period_refuses_pull_in_voltages():
+    with pytest.raises(ValueError, match=r"lam = 0\.4 is out of range"):
+        free_period(0.0, 0.4)
+
+
+@pytest.mark.parametrize(
+    ("alpha", "c", "omega", "printed_holds"),
+    [(0.5, 0.05, 1.3, True), (3.0, 0.2, 1.3, True), (0.2, 0.2, 0.9, False), (0.1, 1.0, 1.3, False)],
+)
+def test_amplitude_lemmas_on_damped_T_periodic_solutions(alpha, c, omega, printed_holds):
+    """Lemma 3.2 holds; Lemma 3.3 holds as derived (T/(2c)), but the printed eq. (ine:4)
+    (sqrt(T)/(2c), with the alpha/(alpha - 1) term kept for alpha < 1) fails for small alpha."""
+    p = Params.from_lambda_delta(alpha=alpha, lam=0.2, delta=0.5, omega=omega, c=c)
+    orbit = find_orbit(p, 1, (0.05, 0.0))
+    _, x, v = trajectory(p, *orbit.points[0], 1)
+    ref = solve_ivp(rhs(p), (0, p.period), orbit.points[0], "DOP853", rtol=1e-12, atol=1e-14)
+    assert_allclose(ref.y[:, -1], orbit.points[0], atol=1e-9)  # a true T-periodic solution
+    assert 0 <= x.max() <= upper_amplitude_bound(alpha, p.V_min)
+    swing = x.max() - x.min()
+    norm = np.sqrt(np.mean(v[:-1] ** 2) * p.period)  # periodic: the rectangle rule is spectral
+    assert swing <= np.sqrt(p.period) / 2 * norm  # eq. (e7)
+    args = (alpha, p.V_min, p.V_max, p.period, p.c)
+    assert swing <= range_bound(*args)
+    assert bool(swing <= range_bound(*args, printed=True)) is printed_holds
+    if alpha > 1:
+        assert_allclose(range_bound(*args), np.sqrt(p.period) * range_bound(*args, printed=True))

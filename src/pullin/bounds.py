@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
+from scipy.optimize import brentq
 
 from .model import real_roots
 
@@ -102,3 +103,74 @@ def pull_in_sufficient_lambda(alpha: float, delta: float) -> float:
     if not alpha >= 0:
         raise ValueError(f"alpha = {alpha} is out of range: alpha >= 0")
     return math.sqrt(1 + alpha) / (1 - delta)
+
+
+def _check_alpha(alpha: float) -> float:
+    if not alpha >= 0 or not math.isfinite(alpha):
+        raise ValueError(f"alpha = {alpha} is out of range: 0 <= alpha < inf")
+    return float(alpha)
+
+
+def free_period(alpha: float, lam: float, nodes: int = 64) -> float:
+    """Period of the undamped motion from rest under a constant voltage lambda (c = delta = 0),
+    the positive oscillation of the lemma T >= pi (eq. T_pi).
+
+    Energy: x'^2 = 2 x (lambda^2 - q(x)) / (1 - x), q(x) = (x/2 - alpha x^2/3)(1 - x); x runs
+    between 0 and x_max, the first root of q = lambda^2, and T = 2 int_0^x_max dx / x'. With
+    x = x_max sin^2(theta) the integrand 2 sqrt(2 (1 - x) / r(x)), r the divided difference
+    (q(x_max) - q(x)) / (x_max - x), is smooth: Gauss-Legendre with ``nodes`` nodes.
+    Needs lambda^2 < sknw19_lambda_squared(alpha) (otherwise the plate pulls in); -> 2 pi as
+    lambda -> 0."""
+    alpha = _check_alpha(alpha)
+    lam2_max = sknw19_lambda_squared(alpha)
+    if not 0 < lam * lam < lam2_max:
+        raise ValueError(
+            f"lam = {lam} is out of range: 0 < lam < {math.sqrt(lam2_max):.12g} "
+            f"(from rest, larger voltages pull in: SKNW19)"
+        )
+    k2, k3 = 0.5 + alpha / 3, alpha / 3  # q(x) = x/2 - k2 x^2 + k3 x^3
+    b = 1 + 2 * alpha / 3
+    x_star = 1 / (b + math.sqrt(b * b - 2 * alpha))  # where q is largest
+    q = np.polynomial.Polynomial([0.0, 0.5, -k2, k3])
+    x_max = float(brentq(lambda x: q(x) - lam * lam, 0.0, x_star, xtol=1e-15))
+    theta, weights = np.polynomial.legendre.leggauss(nodes)
+    theta = 0.25 * np.pi * (theta + 1.0)
+    x = x_max * np.sin(theta) ** 2
+    r = 0.5 - k2 * (x_max + x) + k3 * (x_max**2 + x_max * x + x**2)
+    return float(0.25 * np.pi * np.sum(weights * 2.0 * np.sqrt(2.0 * (1.0 - x) / r)))
+
+
+def upper_amplitude_bound(alpha: float, V_m: float) -> float:
+    """Lemma 3.2 (eq. ine:2): a periodic solution with max x >= 0 has
+    max x <= min(1/alpha, 1 - 2 V_m sqrt(alpha)); otherwise max x <= -1/alpha (eq. ine:1)."""
+    alpha = _check_alpha(alpha)
+    if not V_m >= 0:
+        raise ValueError(f"V_m = {V_m} is out of range: V_m >= 0")
+    return min(math.inf if alpha == 0 else 1 / alpha, 1 - 2 * V_m * math.sqrt(alpha))
+
+
+def range_bound(
+    alpha: float, V_m: float, V_M: float, period: float, c: float, *, printed: bool = False
+) -> float:
+    """Lemma 3.3's bound on the swing max x - min x of a T-periodic solution with max x >= 0
+    (case ine:2 / eq. ine:4, with t_0 at the maximum, where the lemma is sharpest).
+
+    The proof's chain is: swing <= (sqrt(T)/2) ||x'||_2 (eq. e7) and c ||x'||_2 <= V_M^2
+    (int (1 - x)^-4)^(1/2) (eq. e4 with Cauchy-Schwarz), where Lemma 3.2 bounds (1 - x)^-1.
+    Carried out, the second factor is sqrt(T) times the paper's (e5, e6): the correct bound is
+    (T/(2c)) min{(alpha V_M/(alpha - 1))^2 [alpha > 1 only], (V_M/V_m)^2/(4 alpha)}. The
+    printed eq. (ine:4) has sqrt(T)/(2c) and keeps the alpha/(alpha - 1) term for alpha < 1,
+    where x <= 1/alpha bounds nothing; ``printed=True`` returns the printed expression."""
+    alpha = _check_alpha(alpha)
+    if not (0 < V_m <= V_M and c > 0 and period > 0):
+        raise ValueError(
+            f"(V_m, V_M, period, c) = ({V_m}, {V_M}, {period}, {c}) is out of range: "
+            "0 < V_m <= V_M, period > 0 and c > 0 (the lemma divides by c and V_m)"
+        )
+    if alpha == 0:
+        return math.inf
+    terms = [(V_M / V_m) ** 2 / (4 * alpha)]
+    if alpha != 1 and (printed or alpha > 1):
+        terms.append((alpha * V_M / (alpha - 1)) ** 2)
+    factor = math.sqrt(period) if printed else period
+    return factor / (2 * c) * min(terms)

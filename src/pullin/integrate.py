@@ -220,12 +220,19 @@ def _scan_kernel(
 
 
 @njit(cache=True)
-def _map_jacobian_kernel(x, v, n_periods, tab, model):
+def _map_jacobian_kernel(x, v, n_periods, tab, model, path):
     """P^n(x, v) and its Jacobian: the tangent map of the splitting, i.e. the same splitting
-    applied to the variational equations. Returns (x, v, J, fate code)."""
+    applied to the variational equations. Returns (x, v, J, fate code). ``path``, if not
+    empty (n_periods * N + 1 rows), receives (x, v) at t = 0 and at every step end (v is
+    then completed by the half kick that the splitting merges into the next step)."""
     kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
     alpha, cubic, x_pull, x_esc = model
     j00, j01, j10, j11 = 1.0, 0.0, 0.0, 1.0
+    record = path.size > 0
+    if record:
+        path[0, 0] = x
+        path[0, 1] = v
+    k = 0
     for _ in range(n_periods):
         dfx = force_derivative(x, kick0_V2, alpha, cubic)
         v += kick0_w * force(x, kick0_V2, alpha, cubic)
@@ -242,6 +249,10 @@ def _map_jacobian_kernel(x, v, n_periods, tab, model):
             j10 *= e
             j11 *= e
             if st == s - 1:
+                if record:
+                    k += 1
+                    path[k, 0] = x
+                    path[k, 1] = v + kick0_w * force(x, kick_V2[i], alpha, cubic)
                 if x >= x_pull:
                     return x, v, np.array([[j00, j01], [j10, j11]]), 1
                 if x <= x_esc and v <= 0.0:
@@ -470,10 +481,37 @@ def map_jacobian(
     tab = tables(params, steps_per_period, scheme)
     pull_in_x, escape_x = _thresholds(params, pull_in_x, escape_x)
     model = (params.alpha, params.cubic, pull_in_x, escape_x)
-    xn, vn, jac, code = _map_jacobian_kernel(float(x0), float(v0), n, tab.packed(), model)
+    xn, vn, jac, code = _map_jacobian_kernel(
+        float(x0), float(v0), n, tab.packed(), model, np.empty((0, 2))
+    )
     if code != 0:
         raise ValueError(
             f"P^{n} is undefined at (x, v) = ({x}, {v}): the trajectory "
             f"{Fate(code).name} before t = {n} T"
         )
     return np.array([xn, vn]), jac
+
+
+def trajectory(
+    params: Params,
+    x: float,
+    v: float,
+    periods: int = 1,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = "bm4",
+):
+    """The state at t = 0 and at every step end t = k h, h = T/N, over ``periods`` periods
+    from (x, v): returns (t, x(t), v(t)) up to the step at which the trajectory pulls in or
+    escapes. Meant for the extrema and norms of periodic solutions (the amplitude lemmas);
+    an extremum between two steps is missed by at most h^2 max|x''| / 8."""
+    periods = _check_int("periods", periods, 1)
+    (x0,), (v0,) = _initial_conditions([x], [v])
+    tab = tables(params, steps_per_period, scheme)
+    pull_in_x, escape_x = _thresholds(params, None, None)
+    model = (params.alpha, params.cubic, pull_in_x, escape_x)
+    path = np.full((periods * steps_per_period + 1, 2), np.nan)
+    _map_jacobian_kernel(float(x0), float(v0), periods, tab.packed(), model, path)
+    last = int(np.flatnonzero(np.isfinite(path[:, 0]))[-1])
+    t = np.arange(last + 1) * (params.period / steps_per_period)
+    return t, path[: last + 1, 0].copy(), path[: last + 1, 1].copy()

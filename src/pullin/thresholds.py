@@ -1,0 +1,70 @@
+"""Simulated pull-in from rest: the fate of x(0) = x'(0) = 0 under V = lambda (1 + delta cos wt)
+and the smallest voltage lambda at which it pulls in, the numbers the analytic bounds of
+sections 2-3 (SKNW19, Theorem 3.1, the pull-in lemma) are compared with."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+
+from .integrate import DEFAULT_STEPS_PER_PERIOD, Fate, _check_int, scan
+from .model import Params
+
+
+def fates_from_rest(
+    params: Iterable[Params], periods: int, *, steps_per_period: int = DEFAULT_STEPS_PER_PERIOD
+) -> tuple[np.ndarray, np.ndarray]:
+    """(fate, exit_period) of the trajectory from rest for each Params, over ``periods``."""
+    fates, exits = [], []
+    for p in params:
+        res = scan(p, 0.0, 0.0, periods, steps_per_period=steps_per_period, progress=False)
+        fates.append(int(res.fate))
+        exits.append(int(res.exit_period))
+    return np.array(fates, dtype=np.int8), np.array(exits, dtype=np.int64)
+
+
+def pull_in_voltage(
+    alpha: float,
+    delta: float,
+    omega: float,
+    c: float = 0.0,
+    *,
+    periods: int,
+    lam_max: float,
+    grid: int = 200,
+    rtol: float = 1e-9,
+    cubic: float = 0.0,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+) -> float:
+    """The dynamic pull-in voltage from rest: the smallest lambda in (0, lam_max] whose
+    trajectory from x = x' = 0 pulls in within ``periods`` periods of V = lambda (1 + delta
+    cos omega t). ``grid`` equally spaced voltages locate the first pull-in; bisection between
+    it and the bounded voltage before it refines it to ``rtol``. Returns inf when no voltage
+    up to lam_max pulls in. (Where pull-in is not monotone in lambda the grid spacing bounds
+    what is resolved; the operational diagrams show the full fate map.)"""
+    grid = _check_int("grid", grid, 2)
+    periods = _check_int("periods", periods, 1)
+    if not lam_max > 0 or not math.isfinite(lam_max):
+        raise ValueError(f"lam_max = {lam_max} is out of range: 0 < lam_max < inf")
+    if not 0 < rtol < 1e-2:
+        raise ValueError(f"rtol = {rtol} is out of range: 0 < rtol < 1e-2")
+
+    def pulls_in(lam: float) -> bool:
+        p = Params.from_lambda_delta(alpha, lam, delta, omega, c=c, cubic=cubic)
+        res = scan(p, 0.0, 0.0, periods, steps_per_period=steps_per_period, progress=False)
+        return int(res.fate) == Fate.PULL_IN
+
+    lams = np.linspace(lam_max / grid, lam_max, grid)
+    first = next((i for i, lam in enumerate(lams) if pulls_in(float(lam))), None)
+    if first is None:
+        return math.inf
+    lo, hi = (0.0 if first == 0 else float(lams[first - 1])), float(lams[first])
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        if pulls_in(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi

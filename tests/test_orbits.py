@@ -1,0 +1,90 @@
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+
+from pullin.integrate import map_jacobian, trajectory
+from pullin.orbits import OrbitKind, OrbitNotFound, classify, find_orbit
+from pullin.reference import rhs
+
+
+def test_trajectory_matches_dop853_and_the_map(paper):
+    t, x, v = trajectory(paper, 0.1, 0.05, 2)
+    (xn, vn), _ = map_jacobian(paper, 0.1, 0.05, 2)
+    assert t.size == 2 * 128 + 1 and (x[-1], v[-1]) == (xn, vn)
+    ref = solve_ivp(rhs(paper), (0, t[-1]), [0.1, 0.05], "DOP853", t_eval=t, rtol=1e-12, atol=1e-14)
+    # the kink of x|x| at 0 limits both methods to ~1e-9 here (tests/test_integrate.py)
+    assert_allclose(x, ref.y[0], atol=1e-8)
+    assert_allclose(v, ref.y[1], atol=1e-8)
+
+
+def test_trajectory_stops_at_pull_in(paper):
+    t, x, _ = trajectory(paper, 0.5, 0.4, 20)
+    assert x[-1] >= 0.95 and t.size < 20 * 128 + 1
+
+
+@pytest.mark.parametrize("c", [0.0, 1e-3])
+def test_central_T_orbit_is_periodic_under_dop853(paper, c):
+    p = paper.replace(c=c)
+    orbit = find_orbit(p, 1, (0.0, 0.0))
+    z = orbit.points[0]
+    assert orbit.residual < 1e-11 * 2
+    ref = solve_ivp(rhs(p), (0, p.period), z, "DOP853", rtol=1e-12, atol=1e-14)
+    assert_allclose(ref.y[:, -1], z, atol=1e-9)
+    assert orbit.kind is (OrbitKind.ELLIPTIC if c == 0 else OrbitKind.STABLE_FOCUS)
+
+
+@pytest.mark.parametrize("c", [0.0, 1e-3])
+def test_3T_orbits_multipliers_and_liouville(paper, c):
+    p = paper.replace(c=c)
+    for guess, stable in [((-0.23, 0.0), True), ((0.3, 0.0), False)]:
+        orbit = find_orbit(p, 3, guess)
+        assert orbit.points.shape == (3, 2) and orbit.stable is stable
+        assert np.hypot(*(orbit.points[0] - guess)) < 0.02
+        assert_allclose(np.prod(orbit.multipliers).real, np.exp(-c * 3 * p.period), rtol=1e-12)
+        # multipliers against a central finite-difference Jacobian of P^3
+        eps = 1e-6
+        fd = np.empty((2, 2))
+        for k in range(2):
+            dz = np.zeros(2)
+            dz[k] = eps
+            plus, _ = map_jacobian(p, *(orbit.points[0] + dz), 3)
+            minus, _ = map_jacobian(p, *(orbit.points[0] - dz), 3)
+            fd[:, k] = (plus - minus) / (2 * eps)
+        mu_fd = np.linalg.eigvals(fd)
+        assert_allclose(np.sort_complex(mu_fd), np.sort_complex(orbit.multipliers), atol=1e-5)
+        # every point of the orbit is a fixed point of P^3, consecutive points map by P
+        for a, b in zip(orbit.points, np.roll(orbit.points, -1, axis=0), strict=True):
+            image, _ = map_jacobian(p, *a, 1)
+            assert_allclose(image, b, atol=1e-10)
+
+
+def test_minimal_period_is_checked(paper):
+    with pytest.raises(OrbitNotFound, match=r"minimal period is 1T, not 2T"):
+        find_orbit(paper, 2, (0.0, 0.0))
+
+
+def test_newton_failure_is_an_error_not_a_wrong_orbit(paper):
+    # at (0.6, 0.35) every nearby trajectory pulls in within 3 periods
+    with pytest.raises(OrbitNotFound, match=r"no 3T orbit near|stalled|did not converge"):
+        find_orbit(paper, 3, (0.6, 0.35))
+    with pytest.raises(OrbitNotFound, match=r"did not converge in 1 iterations"):
+        find_orbit(paper, 3, (-0.1, 0.1), max_iter=1)
+    with pytest.raises(ValueError, match=r"guess"):
+        find_orbit(paper, 3, (np.nan, 0.0))
+
+
+def test_classification_of_model_matrices():
+    rot = np.array([[np.cos(1.0), -np.sin(1.0)], [np.sin(1.0), np.cos(1.0)]])
+    assert classify(rot) is OrbitKind.ELLIPTIC
+    assert classify(np.diag([2.0, 0.5])) is OrbitKind.HYPERBOLIC
+    assert classify(0.9 * rot) is OrbitKind.STABLE_FOCUS
+    assert classify(np.diag([0.9, 0.5])) is OrbitKind.STABLE_NODE
+    assert classify(np.diag([1.5, 0.5])) is OrbitKind.SADDLE
+    assert classify(np.array([[1.0, 1.0], [0.0, 1.0]])) is OrbitKind.PARABOLIC
+
+
+def test_orbit_is_stable_under_a_finer_step(paper):
+    coarse = find_orbit(paper, 3, (-0.23, 0.0))
+    fine = find_orbit(paper, 3, (-0.23, 0.0), steps_per_period=256)
+    assert_allclose(fine.points, coarse.points, atol=1e-7)
