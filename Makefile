@@ -14,7 +14,13 @@ export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: help env test bench lint lock clean
+# the notebooks, one per paper section, run by papermill from params/$(PROFILE)/
+PROFILE ?= paper
+NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
+EXECUTED := $(NOTEBOOKS:%=build/executed/$(PROFILE)/%.ipynb)
+PACKAGE := $(wildcard src/pullin/*.py)
+
+.PHONY: help env test figures sync lab bench lint lock clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk -F':.*?## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -32,12 +38,26 @@ $(STAMP): environment.lock pyproject.toml
 test: env ## run the test suite (small grids; builds the env first)
 	$(PY) -m pytest
 
+figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), build/figures/quick/ (PROFILE=quick)
+	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"
+
+# a notebook reruns when it, its parameters or the package change; the executed copy appears
+# only when the whole run succeeded, so an interrupted `make figures` resumes at that notebook
+build/executed/$(PROFILE)/%.ipynb: notebooks/%.py params/$(PROFILE)/%.yaml $(PACKAGE) $(STAMP)
+	$(PY) -m pullin.pipeline $< --profile $(PROFILE)
+
+sync: env ## pair notebooks/*.py with .ipynb for JupyterLab (jupytext; .ipynb is not committed)
+	$(VENV)/bin/jupytext --sync notebooks/[0-9][0-9]_*.py
+
+lab: sync ## start JupyterLab on the notebooks with the project's environment
+	$(VENV)/bin/jupyter lab --notebook-dir=notebooks
+
 bench: env ## time scan against a plain numba RK4 loop and scipy solve_ivp (ratios, one run)
 	$(PY) -m pullin.bench
 
 lint: env ## ruff check and format check
-	$(VENV)/bin/ruff check src tests
-	$(VENV)/bin/ruff format --check src tests
+	$(VENV)/bin/ruff check src tests notebooks
+	$(VENV)/bin/ruff format --check src tests notebooks
 
 lock: requirements.in ## regenerate environment.lock from requirements.in (Python 3.11, Linux, with hashes)
 	$(PYTHON) -m venv build/locktools

@@ -2,7 +2,6 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
-from scipy.optimize import minimize_scalar
 
 from pullin import Params
 from pullin.bounds import (
@@ -18,7 +17,7 @@ from pullin.bounds import (
 from pullin.integrate import trajectory
 from pullin.model import restoring_force
 from pullin.orbits import find_orbit
-from pullin.reference import rhs
+from pullin.reference import max_graphene_product, rhs
 from pullin.thresholds import pull_in_voltage
 
 ALPHAS = [1e-8, 1e-3, 0.1, 0.5, 0.99, 1.0, 1.01, 2.0, 5.0, 20.0]
@@ -37,14 +36,7 @@ def _printed_sknw19(a):
 
 @pytest.mark.parametrize("alpha", ALPHAS)
 def test_a_alpha_is_the_maximum_of_the_graphene_product(alpha):
-    beta = min(1.0, 1.0 / alpha)
-    best = minimize_scalar(
-        lambda x: -(x - alpha * x * abs(x)) * (1 - x) ** 2,
-        bounds=(0, beta),
-        method="bounded",
-        options=dict(xatol=1e-12),
-    )
-    assert_allclose(a_alpha(alpha), -best.fun, rtol=1e-10)
+    assert_allclose(a_alpha(alpha), max_graphene_product(alpha), rtol=1e-10)
     if alpha >= 1e-3:
         assert_allclose(a_alpha(alpha), _printed_a_alpha(alpha), rtol=1e-10)
 

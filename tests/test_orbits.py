@@ -3,8 +3,17 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
+from pullin import Params
+from pullin.bounds import theorem_2_1
 from pullin.integrate import map_jacobian, trajectory
-from pullin.orbits import OrbitKind, OrbitNotFound, classify, find_orbit
+from pullin.orbits import (
+    OrbitKind,
+    OrbitNotFound,
+    classify,
+    find_orbit,
+    find_orbits,
+    multipliers,
+)
 from pullin.reference import rhs
 
 
@@ -41,7 +50,8 @@ def test_3T_orbits_multipliers_and_liouville(paper, c):
         orbit = find_orbit(p, 3, guess)
         assert orbit.points.shape == (3, 2) and orbit.stable is stable
         assert np.hypot(*(orbit.points[0] - guess)) < 0.02
-        assert_allclose(np.prod(orbit.multipliers).real, np.exp(-c * 3 * p.period), rtol=1e-12)
+        # Liouville on the computed monodromy (the multipliers use the exact det)
+        assert_allclose(np.linalg.det(orbit.monodromy), np.exp(-c * 3 * p.period), rtol=1e-11)
         # multipliers against a central finite-difference Jacobian of P^3
         eps = 1e-6
         fd = np.empty((2, 2))
@@ -65,23 +75,61 @@ def test_minimal_period_is_checked(paper):
 
 
 def test_newton_failure_is_an_error_not_a_wrong_orbit(paper):
-    # at (0.6, 0.35) every nearby trajectory pulls in within 3 periods
-    with pytest.raises(OrbitNotFound, match=r"no 3T orbit near|stalled|did not converge"):
+    # from (0.6, 0.35) Newton reaches the T saddle near the hilltop, not a 3T orbit
+    with pytest.raises(OrbitNotFound, match=r"converged to a 1T orbit at \(0\.6459\d*, "):
         find_orbit(paper, 3, (0.6, 0.35))
+    # deep in the pull-in region every start state dies
+    with pytest.raises(OrbitNotFound, match=r"no 3T orbit near \(0\.9, 0\.9\)"):
+        find_orbit(paper, 3, (0.9, 0.9))
     with pytest.raises(OrbitNotFound, match=r"did not converge in 1 iterations"):
         find_orbit(paper, 3, (-0.1, 0.1), max_iter=1)
     with pytest.raises(ValueError, match=r"guess"):
         find_orbit(paper, 3, (np.nan, 0.0))
 
 
+def _kind(matrix, det=None):
+    matrix = np.asarray(matrix, dtype=float)
+    return classify(float(np.trace(matrix)), np.linalg.det(matrix) if det is None else det)
+
+
 def test_classification_of_model_matrices():
     rot = np.array([[np.cos(1.0), -np.sin(1.0)], [np.sin(1.0), np.cos(1.0)]])
-    assert classify(rot) is OrbitKind.ELLIPTIC
-    assert classify(np.diag([2.0, 0.5])) is OrbitKind.HYPERBOLIC
-    assert classify(0.9 * rot) is OrbitKind.STABLE_FOCUS
-    assert classify(np.diag([0.9, 0.5])) is OrbitKind.STABLE_NODE
-    assert classify(np.diag([1.5, 0.5])) is OrbitKind.SADDLE
-    assert classify(np.array([[1.0, 1.0], [0.0, 1.0]])) is OrbitKind.PARABOLIC
+    assert _kind(rot, 1.0) is OrbitKind.ELLIPTIC
+    assert _kind(np.diag([2.0, 0.5]), 1.0) is OrbitKind.HYPERBOLIC
+    assert _kind(0.9 * rot) is OrbitKind.STABLE_FOCUS
+    assert _kind(np.diag([0.9, 0.5])) is OrbitKind.STABLE_NODE
+    assert _kind(np.diag([1.5, 0.5])) is OrbitKind.SADDLE
+    assert _kind(np.diag([1.5, 1.2])) is OrbitKind.UNSTABLE
+    assert _kind([[1.0, 1.0], [0.0, 1.0]], 1.0) is OrbitKind.PARABOLIC
+
+
+def test_multipliers_keep_the_small_root_of_a_strong_saddle():
+    mu = multipliers(1e12 + 1e-12, 1.0)
+    assert mu[0].real == 1e12 and mu[1].real == pytest.approx(1e-12, rel=1e-15)
+    assert_allclose(multipliers(2 * np.cos(1.0), 1.0), [np.exp(1j), np.exp(-1j)])
+
+
+def test_find_orbits_deduplicates(paper):
+    guesses = [(-0.23, 0.0), (0.2, 0.2), (0.2, -0.2), (0.3, 0.0), (0.6, 0.35)]
+    orbits = find_orbits(paper, 3, guesses)
+    assert [o.kind for o in orbits] == [OrbitKind.ELLIPTIC, OrbitKind.HYPERBOLIC]
+
+
+def test_strongly_unstable_T_orbit_by_multiple_shooting():
+    """The T saddle near the hilltop of a linear spring: multipliers ~1e5, inside Theorem
+    2.1's interval [x_l, x_u]; single shooting (one segment) cannot start from x0 = 0.78."""
+    p = Params.from_lambda_delta(lam=0.2, delta=0.3, omega=1.3, alpha=0.0)
+    orbit = find_orbit(p, 1, (0.78, 0.0))
+    assert orbit.kind is OrbitKind.HYPERBOLIC and abs(orbit.multipliers[0]) > 1e5
+    # det of entries ~1e5: Liouville holds to ~|mu_1|^2 eps
+    assert_allclose(np.linalg.det(orbit.monodromy), 1.0, rtol=1e-5)
+    assert_allclose(orbit.multipliers[0].real, max(np.linalg.eigvals(orbit.monodromy).real))
+    t, x, _ = orbit.path()
+    assert t.size == 129 and t[-1] == pytest.approx(p.period)
+    th = theorem_2_1(p.restoring_force, p.V_min, p.V_max)
+    assert th.upper_roots[-1] <= x.min() and x.max() <= th.lower_roots[-1]
+    with pytest.raises(OrbitNotFound, match="pulls in"):
+        find_orbit(p, 1, (0.78, 0.0), segments_per_period=1)
 
 
 def test_orbit_is_stable_under_a_finer_step(paper):

@@ -98,6 +98,27 @@ class Tables:
             self.stages,
         )
 
+    def segment(self, k0: int, k1: int) -> Tables:
+        """Steps k0 .. k1 - 1 of the period as tables of their own: the flow map from t = k0 h
+        to t = k1 h (0 <= k0 < k1 <= N), for multiple shooting."""
+        s = self.stages
+        n = self.kick_w.size // s
+        if not 0 <= k0 < k1 <= n:
+            raise ValueError(f"segment ({k0}, {k1}) is out of range: 0 <= k0 < k1 <= {n}")
+        kick_w = self.kick_w[k0 * s : k1 * s].copy()
+        if k1 < n:  # undo the merge with the next step's first kick
+            kick_w[-1] -= self.kick0_w
+        start_V2 = self.kick0_V2 if k0 == 0 else float(self.kick_V2[k0 * s - 1])
+        return Tables(
+            s,
+            self.kick0_w,
+            start_V2,
+            kick_w,
+            self.kick_V2[k0 * s : k1 * s].copy(),
+            self.drift_g,
+            self.drift_e,
+        )
+
 
 def tables(params: Params, steps_per_period: int, scheme: str = "bm4") -> Tables:
     """Tabulate ``scheme`` for one period of ``params`` with N = ``steps_per_period`` steps."""
@@ -459,6 +480,19 @@ def stroboscopic_map(params: Params, x, v, n: int = 1, **options):
     their last section state and carry the fate that says so. ``options`` as for ``scan``."""
     res = scan(params, x, v, n, **options)
     return res.x, res.v, res.fate
+
+
+def segment_jacobian(params: Params, tab: Tables, x: float, v: float, *, path: bool = False):
+    """The flow map of the table segment ``tab`` (``Tables.segment``) and its Jacobian at
+    (x, v), and with ``path`` the states at its step ends (first row: (x, v)); raises
+    ``ValueError`` if the trajectory pulls in or escapes on the way."""
+    pull_in_x, escape_x = _thresholds(params, None, None)
+    model = (params.alpha, params.cubic, pull_in_x, escape_x)
+    rows = np.empty((tab.kick_w.size // tab.stages + 1 if path else 0, 2))
+    xn, vn, jac, code = _map_jacobian_kernel(float(x), float(v), 1, tab.packed(), model, rows)
+    if code != 0:
+        raise ValueError(f"the flow from ({x}, {v}) {Fate(code).name} within the segment")
+    return (np.array([xn, vn]), jac, rows) if path else (np.array([xn, vn]), jac)
 
 
 def map_jacobian(

@@ -299,8 +299,9 @@ def fate_thresholds(params: Params) -> tuple[float, float]:
     negative) and x decreases without bound in it. escape_x is 1e-3 (relative) left of g's
     leftmost root; -inf where g has no such region (alpha = 0, or a hardening cubic).
 
-    Pull-in is proved when V_m > 0: {x >= x_u, v >= 0}, with x_u above the largest root of
-    h(x)(1 - x)^2 = V_m^2 in [0, 1) (Theorem 2.1's upper solution), is invariant and x -> 1.
+    Pull-in is proved when V_m > 0: {x >= x_p, v >= 0} with x_p = x_u + (1 - x_u)/100 above
+    the largest root x_u of h(x)(1 - x)^2 = V_m^2 in [0, 1) (Theorem 2.1's upper solution) is
+    invariant and x -> 1; every periodic solution stays below x_u, so none is cut off.
     Where V vanishes (V_m = 0, e.g. section 4's Vd = 0.01, f = 0.3) no such trap exists and the
     threshold is DEFAULT_PULL_IN_X = 0.95, validated by continuing flagged trajectories with
     SciPy's DOP853 (tests/test_fates.py).
@@ -325,5 +326,6 @@ def fate_thresholds(params: Params) -> tuple[float, float]:
 
         roots = real_roots(g_pull, np.linspace(0.0, 1.0, 20001)[:-1])
         x_u = float(roots[-1]) if roots.size else 0.0
-        pull_in_x = min(pull_in_x, float(x_u) + 1e-4)
+        # any threshold above x_u is a trap; 1 % of the gap keeps it below the plate
+        pull_in_x = x_u + 0.01 * (1.0 - x_u)
     return pull_in_x, escape_x

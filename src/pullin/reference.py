@@ -1,4 +1,5 @@
-"""Independent references: SciPy's DOP853 and a plain per-trajectory numba RK4 loop.
+"""Independent references: SciPy's DOP853, a plain per-trajectory numba RK4 loop, and a
+numerical maximisation for Theorem 3.1.
 
 Used by the tests and by ``make bench``. Neither shares code with the engine: the right-hand
 side is written out again here, with V(t) = Vd + f cos(omega t) evaluated at each call.
@@ -11,6 +12,7 @@ import math
 import numpy as np
 from numba import njit
 from scipy.integrate import solve_ivp
+from scipy.optimize import minimize_scalar
 
 from .integrate import Fate
 from .model import Params
@@ -136,3 +138,21 @@ def rk4_fates(x0, v0, periods, steps, T, alpha, cubic, c, vd, f, w, x_pull, x_es
             x0[i], v0[i], periods, steps, T, alpha, cubic, c, vd, f, w, x_pull, x_esc
         )
     return fates, taken
+
+
+def max_graphene_product(alpha: float) -> float:
+    """max of (x - alpha x|x|)(1 - x)^2 on [0, min(1, 1/alpha)] by bounded scalar minimisation
+    (xatol 1e-12), started from the best of 2001 grid points: the independent check of
+    Theorem 3.1's closed form A_alpha."""
+    beta = 1.0 if alpha <= 1 else 1.0 / alpha
+    xs = np.linspace(0.0, beta, 2001)
+    ys = (xs - alpha * xs * np.abs(xs)) * (1 - xs) ** 2
+    k = int(np.argmax(ys))
+    lo, hi = xs[max(k - 1, 0)], xs[min(k + 1, xs.size - 1)]
+    best = minimize_scalar(
+        lambda x: -(x - alpha * x * abs(x)) * (1 - x) ** 2,
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-12},
+    )
+    return float(max(-best.fun, ys[k]))

@@ -1,0 +1,55 @@
+"""Figures: one style for every notebook, and byte-stable PNG and PDF output (no timestamps or
+version strings in the metadata, written atomically so an interrupted run leaves no half
+file)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib as mpl
+import matplotlib.pyplot as plt
+
+from .integrate import Fate
+
+# one colour per fate, shared by every fate map (pull-in and escape are told apart)
+FATE_COLORS = {Fate.BOUNDED: "#4c72b0", Fate.PULL_IN: "#dd8452", Fate.ESCAPED: "#8c8c8c"}
+
+STYLE = {
+    "figure.dpi": 110,
+    "savefig.dpi": 150,
+    "font.size": 9,
+    "axes.titlesize": 9,
+    "axes.labelsize": 9,
+    "legend.fontsize": 8,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "axes.grid": False,
+    "image.cmap": "viridis",
+    "svg.hashsalt": "pullin",
+    "pdf.compression": 6,
+}
+
+# matplotlib writes these unless told not to; None removes them
+_PNG_METADATA = {"Software": None}
+_PDF_METADATA = {"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None}
+
+
+def apply_style() -> None:
+    """Set the project's rcParams (call once at the top of a notebook)."""
+    mpl.rcParams.update(STYLE)
+
+
+def save_figure(fig: plt.Figure, stem: str | os.PathLike) -> list[Path]:
+    """Write ``stem``.png and ``stem``.pdf without metadata that changes between runs, each
+    to a temporary file first and renamed into place. Returns the two paths."""
+    stem = Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for fmt, metadata in (("png", _PNG_METADATA), ("pdf", _PDF_METADATA)):
+        path = stem.with_name(f"{stem.name}.{fmt}")
+        tmp = path.with_name(f".{path.name}.tmp")
+        fig.savefig(tmp, format=fmt, metadata=metadata)
+        os.replace(tmp, path)
+        paths.append(path)
+    return paths
