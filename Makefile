@@ -32,6 +32,7 @@ $(STAMP): environment.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps -r environment.lock
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(PY) -m ipykernel install --sys-prefix --name pullin --display-name "Python (pullin)" >/dev/null
 	$(PY) -c "import numba, numpy, pullin; print('env ok: numba', numba.__version__, 'numpy', numpy.__version__)"
 	touch $@
 

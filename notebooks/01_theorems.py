@@ -6,10 +6,11 @@
 #       extension: .py
 #       format_name: percent
 #       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
-#     display_name: Python 3 (ipykernel)
+#     display_name: Python (pullin)
 #     language: python
-#     name: python3
+#     name: pullin
 # ---
 
 # %% [markdown]
@@ -54,6 +55,7 @@ import numpy as np
 import pullin
 from pullin import Fate, Params, scan
 from pullin.bounds import (
+    Verdict,
     a_alpha,
     free_period,
     pull_in_sufficient_lambda,
@@ -127,15 +129,27 @@ for name, spring in forces.items():
         )
         guesses = np.vstack([equilibrium_guesses(p), grid_guesses])
         orbits = find_orbits(p, 1, guesses)
-        ranges = []
-        for o in orbits:
-            _, xt, _ = o.path()
-            ranges.append((xt.min(), xt.max(), o.kind.name))
         # the theorem's interval: smallest lower solution, first upper solution above it
         x_l = th.upper_roots[0] if th.upper_roots.size else math.nan
         above = th.lower_roots[th.lower_roots >= x_l] if th.upper_roots.size else []
         x_u = above[0] if len(above) else math.nan
-        inside = [r for r in ranges if x_l - 1e-9 <= r[0] and r[1] <= x_u + 1e-9]
+
+        def in_interval(found, x_l=x_l, x_u=x_u):
+            out = []
+            for o in found:
+                _, xt, _ = o.path()
+                out.append((xt.min(), xt.max(), o.kind.name, o.steps_per_period))
+            return out, [r for r in out if x_l - 1e-9 <= r[0] and r[1] <= x_u + 1e-9]
+
+        ranges, inside = in_interval(orbits)
+        if th.verdict is Verdict.EXISTS and not inside:
+            # a hilltop saddle within ~3 % of the plate (multipliers 1e20-1e40) needs finer
+            # steps and segments: retry from the averaged equilibria at N = 1024
+            fine = find_orbits(
+                p, 1, equilibrium_guesses(p), steps_per_period=1024, segments_per_period=128
+            )
+            more, inside = in_interval(fine)
+            ranges += [r for r in more if r in inside]
         pulled = scan(p, X0, V0, cfg.periods).fraction(Fate.PULL_IN)
         rows.append(
             dict(
@@ -197,6 +211,9 @@ out.table(
         "orbit_in_interval_max_x": [
             _fmt(r["orbit_in_interval"] and r["orbit_in_interval"][1]) for r in rows
         ],
+        "orbit_in_interval_steps_per_period": [
+            _fmt(r["orbit_in_interval"] and r["orbit_in_interval"][3]) for r in rows
+        ],
         "orbit_in_interval_kind": [
             _fmt(r["orbit_in_interval"] and r["orbit_in_interval"][2]) for r in rows
         ],
@@ -219,7 +236,7 @@ for col, name in enumerate(forces):
     ax.plot(lams, [r["x_lower"] for r in sub], "k-", lw=1.2, label="$x_l$ (root with $V_M$)")
     ax.plot(lams, [r["x_upper"] for r in sub], "k--", lw=1.2, label="$x_u$ (root with $V_m$)")
     for r in sub:
-        for lo, hi, kind in r["ranges"]:
+        for lo, hi, kind, _ in r["ranges"]:
             ax.plot(
                 [r["lam"]] * 2,
                 [lo, hi],

@@ -5,10 +5,10 @@ delta: 0.3
 alpha: 0.5
 cubic: 1.0
 lam_max: 0.8
-lam_points: 80
+lam_points: 48
 grid_points: 41
 periods: 500
-orbit_guesses: 60
+orbit_guesses: 20
 alphas_period: [0.0, 0.5, 3.0]
 period_points: 80
 deltas: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]

@@ -12,20 +12,27 @@ from .integrate import (
     scan,
     section_orbits,
     stroboscopic_map,
+    trajectory,
 )
 from .model import DimensionalParams, GeneralModel, Params, fate_thresholds
+from .orbits import OrbitNotFound, PeriodicOrbit, critical_damping, find_orbit
 
 __all__ = [
     "DimensionalParams",
     "Fate",
     "GeneralModel",
     "Orbit",
+    "OrbitNotFound",
     "Params",
+    "PeriodicOrbit",
     "ScanResult",
+    "critical_damping",
     "fate_thresholds",
+    "find_orbit",
     "map_jacobian",
     "scan",
     "section_orbits",
     "stroboscopic_map",
+    "trajectory",
 ]
 __version__ = "0.1.0"

@@ -166,8 +166,7 @@ class Outputs:
         for row in zip(*columns.values(), strict=True):
             writer.writerow(
                 format(float(v), fmt)
-                if isinstance(v, (float, np.floating, int, np.integer))
-                and not isinstance(v, bool)
+                if isinstance(v, (float, np.floating, int, np.integer)) and not isinstance(v, bool)
                 else str(v)
                 for v in row
             )

@@ -20,7 +20,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 PROFILES = ("paper", "quick")
-KERNEL = "python3"
+KERNEL = "pullin"  # installed into .venv by `make env`
 
 
 def figure_dir(profile: str, root: Path = ROOT) -> Path:
@@ -86,7 +86,9 @@ def main(argv: list[str] | None = None) -> int:
         try:
             out = execute(nb, args.profile)
         except papermill.PapermillExecutionError as err:
-            print(f"{nb} failed in cell {err.exec_count}: {err.ename}: {err.evalue}", file=sys.stderr)
+            print(
+                f"{nb} failed in cell {err.exec_count}: {err.ename}: {err.evalue}", file=sys.stderr
+            )
             return 1
         except (FileNotFoundError, ValueError) as err:
             print(f"{nb}: {err}", file=sys.stderr)

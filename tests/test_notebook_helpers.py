@@ -1,0 +1,84 @@
+import types
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from pullin.notebook import Outputs, ParameterError, check_parameters, read_table
+from pullin.plotting import save_figure
+
+
+def _namespace(**values):
+    annotations = {"params_file": str, "n": int, "x": float, "flag": bool, "xs": list[float]}
+    base = dict(params_file="", n=3, x=0.5, flag=False, xs=[0.1, 0.2])
+    base.update(values)
+    return {"__annotations__": annotations, **base}
+
+
+def test_check_parameters_accepts_and_coerces():
+    cfg = check_parameters(_namespace(x=1), ranges={"x": (0, 2), "xs": (0, 1)})
+    assert isinstance(cfg, types.SimpleNamespace) and cfg.x == 1.0 and isinstance(cfg.x, float)
+
+
+@pytest.mark.parametrize(
+    ("values", "message"),
+    [
+        (dict(n=2.5), r"n = 2\.5 must be an integer"),
+        (dict(n=True), r"n = True must be an integer"),
+        (dict(x="a"), r"x = 'a' must be a number"),
+        (dict(x=float("nan")), r"x = nan must be finite"),
+        (dict(flag=1), r"flag = 1 must be true or false"),
+        (dict(xs=[]), r"xs = \[\] must be a non-empty list"),
+        (dict(xs=[0.1, "b"]), r"xs\[1\] = 'b' must be a number"),
+        (dict(x=3.0), r"x = 3\.0 is out of range \[0, 2\]"),
+        (dict(xs=[0.5, 1.5]), r"xs = \[0\.5, 1\.5\] is out of range \[0, 1\]"),
+    ],
+)
+def test_check_parameters_names_the_key(values, message):
+    with pytest.raises(ParameterError, match=message):
+        check_parameters(_namespace(**values), ranges={"x": (0, 2), "xs": (0, 1)})
+
+
+def test_check_parameters_reads_the_file(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text("n: 3\nx: 0.5\nflag: false\nxs: [0.1, 0.2]\nbogus: 1\n")
+    with pytest.raises(ParameterError, match=rf"{f}: unknown key\(s\) bogus"):
+        check_parameters(_namespace(params_file=str(f)))
+    f.write_text("n: 3\nx: 0.5\n")
+    with pytest.raises(ParameterError, match=r"missing key\(s\) flag, xs"):
+        check_parameters(_namespace(params_file=str(f)))
+    f.write_text("n: 4\nx: 0.5\nflag: false\nxs: [0.1, 0.2]\n")
+    with pytest.raises(ParameterError, match=r"n = 4 was not injected"):
+        check_parameters(_namespace(params_file=str(f)))
+
+
+def _figure():
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot(np.linspace(0, 1, 50) ** 2, label="x^2")
+    ax.legend()
+    return fig
+
+
+def test_figures_are_byte_identical_from_run_to_run(tmp_path):
+    first = [p.read_bytes() for p in save_figure(_figure(), tmp_path / "a")]
+    plt.close("all")
+    second = [p.read_bytes() for p in save_figure(_figure(), tmp_path / "a")]
+    plt.close("all")
+    assert first == second
+    assert b"CreationDate" not in first[1] and b"Software" not in first[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.pdf", "a.png"]  # no temp files
+
+
+def test_outputs_declares_writes_and_checks(tmp_path):
+    out = Outputs(str(tmp_path), "nb", figures=["f"], tables=["t"])
+    text = out.table("t", {"a": [1, 2.5], "name": ["x", "y"]})
+    assert text == "a,name\n1,x\n2.5,y\n"
+    assert read_table(tmp_path / "t.csv")["a"].tolist() == [1.0, 2.5]
+    with pytest.raises(ValueError, match="not declared"):
+        out.table("other", {"a": [1]})
+    with pytest.raises(RuntimeError, match=r"declared but not written: f\.pdf, f\.png"):
+        out.finish()
+    out.figure(_figure(), "f")
+    plt.close("all")
+    manifest = out.finish()
+    assert sorted(manifest["files"]) == ["f.pdf", "f.png", "t.csv"]
