@@ -1,4 +1,5 @@
-"""``make bench``: the same ensemble timed three ways in one run, reported as ratios.
+"""``make bench``: the same ensemble timed three ways in one run, reported as ratios, and the
+basin workload with and without early termination.
 
 Workload (issue 2): a 100 x 100 grid over (-0.4, 0.55) x (-0.4, 0.4) at (alpha, Vd, f, omega, c)
 = (0.5, 0.01, 0.3, 1.3, 0) for 500 periods. ``scan`` (all cores) against a plain numba RK4 loop
@@ -14,8 +15,10 @@ import time
 import numba
 import numpy as np
 
+from .basins import attractor, basins
 from .integrate import DEFAULT_STEPS_PER_PERIOD, Fate, scan
 from .model import Params, fate_thresholds
+from .orbits import find_orbit
 from .reference import dop853_fate, rk4_fates
 
 FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 15.0, 1000.0, 0.005
@@ -27,6 +30,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--periods", type=int, default=500)
     ap.add_argument("--steps", type=int, default=DEFAULT_STEPS_PER_PERIOD)
     ap.add_argument("--scipy-sample", type=int, default=16)
+    ap.add_argument("--basin-periods", type=int, default=4000)
     args = ap.parse_args(argv)
     p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
     xg, vg = np.meshgrid(np.linspace(-0.4, 0.55, args.grid), np.linspace(-0.4, 0.4, args.grid))
@@ -88,8 +92,36 @@ def main(argv: list[str] | None = None) -> int:
         f"{abs(frac_scan - frac_rk4):.4f}, floor {FLOOR_FRACTION}); labels on the scipy "
         f"sample agree {agree_sp:.1%}"
     )
+    ok &= basin_bench(args.grid, args.basin_periods, N)
     print("bench floors met" if ok else "BENCH FLOORS NOT MET")
     return 0 if ok else 1
+
+
+def basin_bench(grid: int, periods: int, N: int) -> bool:
+    """Fig. 7's workload (c = 1e-3): labels with early termination against the same basins with
+    every bounded trajectory run to the full horizon; the labels must agree."""
+
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=1e-3)
+    atts = [
+        attractor("T", find_orbit(p, 1, (0.03, 0.0))),
+        attractor("3T", find_orbit(p, 3, (-0.23, 0.0))),
+    ]
+    xg, vg = np.meshgrid(np.linspace(-0.41, 0.55, grid), np.linspace(-0.41, 0.41, grid))
+    basins(p, xg[:1, :4], vg[:1, :4], atts, 5, steps_per_period=N)  # warm up
+    t0 = time.perf_counter()
+    early = basins(p, xg, vg, atts, periods, steps_per_period=N, progress=False)
+    t_early = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    full = basins(p, xg, vg, atts, periods, steps_per_period=N, early=False, progress=False)
+    t_full = time.perf_counter() - t0
+    agree = float(np.mean(early.label == full.label))
+    print(
+        f"basins ({grid}x{grid}, {periods} periods, c = 1e-3): early termination "
+        f"{t_early:.2f} s, full horizon {t_full:.2f} s: {t_full / t_early:.2f}x, "
+        f"{full.work_periods / early.work_periods:.2f}x fewer trajectory-periods; "
+        f"labels agree {agree:.2%}; fractions {early.fractions()}"
+    )
+    return agree == 1.0 and t_full > t_early
 
 
 if __name__ == "__main__":

@@ -1,0 +1,15 @@
+# notebooks/05_basins.py, quick profile (tests, make figures PROFILE=quick)
+interactive: false
+alpha: 0.5
+Vd: 0.01
+f: 0.3
+omega: 1.3
+c: 0.001
+grid: 40
+x_range: [-0.41, 0.55]
+v_range: [-0.41, 0.41]
+periods: 4000
+discover_samples: 10
+sweep_dampings: [0.002, 0.006]
+sweep_grid: 20
+steps_per_period: 128
