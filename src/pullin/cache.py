@@ -55,6 +55,19 @@ def cache_key(inputs: Mapping) -> str:
     return hashlib.sha256((text + code_version()).encode()).hexdigest()[:24]
 
 
+def cache_directory() -> Path:
+    """``$PULLIN_CACHE_DIR`` if set, else build/cache in the project."""
+    return Path(os.environ.get("PULLIN_CACHE_DIR", DEFAULT_DIRECTORY))
+
+
+def cache_path(name: str, inputs: Mapping, directory: str | os.PathLike | None = None) -> Path:
+    """Where ``cached`` stores (or finds) the entry for these inputs."""
+    if not name or "/" in name:
+        raise ValueError(f"name = {name!r} must be a non-empty file name")
+    folder = Path(directory) if directory else cache_directory()
+    return folder / f"{name}-{cache_key(inputs)}.npz"
+
+
 def cached(
     name: str,
     inputs: Mapping,
@@ -63,10 +76,8 @@ def cached(
     directory: str | os.PathLike | None = None,
 ) -> dict[str, np.ndarray]:
     """``compute()`` (a dict of arrays) the first time, the stored arrays afterwards."""
-    if not name or "/" in name:
-        raise ValueError(f"name = {name!r} must be a non-empty file name")
-    folder = Path(directory or os.environ.get("PULLIN_CACHE_DIR", DEFAULT_DIRECTORY))
-    path = folder / f"{name}-{cache_key(inputs)}.npz"
+    path = cache_path(name, inputs, directory)
+    folder = path.parent
     if path.is_file():
         with np.load(path) as stored:
             return {k: stored[k] for k in stored.files}

@@ -1,0 +1,19 @@
+# notebooks/07_integrity.py, paper profile (make figures)
+interactive: false
+alpha: 0.5
+Vd: 0.01
+x_range: [-0.41, 0.55]
+v_range: [-0.41, 0.41]
+profile_omegas: [1.2, 1.3, 1.35]
+profile_fs: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4]
+profile_grid: 80
+bounded_periods: 500
+basin_c: 0.001
+basin_periods: 4000
+atlas_omegas: 16
+atlas_fs: 16
+atlas_grid: 50
+atlas_periods: 500
+n_workers: 2
+scheduler_address: ""
+scaling_tiles: 16

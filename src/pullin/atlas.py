@@ -1,0 +1,118 @@
+"""The pull-in safety atlas: over a plane of forcing (omega, f), the safe (bounded, not pulled
+in) fraction of a grid of initial conditions and its integrity factor, each (omega, f) a task
+run on ``dask.distributed`` (a LocalCluster by default, or an existing scheduler). Every tile's
+result is cached on disk and written atomically (``pullin.cache``), so a killed run resumes
+where it stopped: a rerun computes only the missing tiles."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from .cache import cache_path, cached
+from .integrate import Fate, scan
+from .integrity import gim, integrity_factor
+from .model import Params
+
+
+@dataclass(frozen=True)
+class AtlasSpec:
+    """Everything a tile needs: the fixed model, the grid of initial conditions, the horizon."""
+
+    alpha: float
+    Vd: float
+    c: float
+    x_range: tuple[float, float]
+    v_range: tuple[float, float]
+    grid: int
+    periods: int
+    steps_per_period: int = 128
+
+
+def _inputs(spec: AtlasSpec, omega: float, f: float) -> dict:
+    return {"spec": spec, "omega": float(omega), "f": float(f)}
+
+
+def tile(
+    spec: AtlasSpec, omega: float, f: float, cache_dir: str, threads: int | None = None
+) -> dict[str, float]:
+    """One (omega, f): safe fraction (GIM over the grid), raw integrity factor, pull-in and
+    escape fractions; cached under cache_dir. ``threads`` caps numba's threads in this task
+    (None: numba's default, all cores)."""
+    if threads is not None:
+        numba.set_num_threads(int(threads))
+
+    def compute():
+        p = Params(alpha=spec.alpha, Vd=spec.Vd, f=f, omega=omega, c=spec.c)
+        xs = np.linspace(*spec.x_range, spec.grid)
+        vs = np.linspace(*spec.v_range, spec.grid)
+        X, V = np.meshgrid(xs, vs)
+        res = scan(p, X, V, spec.periods, steps_per_period=spec.steps_per_period, progress=False)
+        safe = res.fate == Fate.BOUNDED
+        return {
+            "safe_fraction": gim(safe, xs, vs),
+            "integrity_radius": integrity_factor(safe, xs, vs),
+            "pull_in_fraction": res.fraction(Fate.PULL_IN),
+            "escaped_fraction": res.fraction(Fate.ESCAPED),
+        }
+
+    stored = cached("atlas", _inputs(spec, omega, f), compute, directory=cache_dir)
+    return {k: float(v) for k, v in stored.items()}
+
+
+def missing_tiles(spec: AtlasSpec, omegas, fs, cache_dir: str) -> list[tuple[float, float]]:
+    """The (omega, f) tiles with no cached result yet."""
+    return [
+        (w, f)
+        for w in omegas
+        for f in fs
+        if not cache_path("atlas", _inputs(spec, w, f), cache_dir).is_file()
+    ]
+
+
+def safety_atlas(
+    spec: AtlasSpec,
+    omegas,
+    fs,
+    cache_dir: str | os.PathLike,
+    *,
+    scheduler_address: str | None = None,
+    n_workers: int = 2,
+    threads_per_task: int | None = None,
+) -> dict[str, np.ndarray]:
+    """The atlas over omegas x fs (arrays shaped (len(omegas), len(fs))), its tiles run as
+    dask tasks: on the scheduler at ``scheduler_address``, or on a LocalCluster of
+    ``n_workers`` single-threaded worker processes started (and closed) here. Each task's
+    scan uses numba's threads (``threads_per_task``, default all cores of its machine)."""
+    from dask.distributed import Client, LocalCluster
+
+    omegas, fs = np.asarray(omegas, dtype=float), np.asarray(fs, dtype=float)
+    cache_dir = str(Path(cache_dir).resolve())
+    todo = missing_tiles(spec, omegas, fs, cache_dir)
+    if todo:
+        if scheduler_address:
+            client, cluster = Client(scheduler_address), None
+        else:
+            cluster = LocalCluster(
+                n_workers=n_workers, threads_per_worker=1, dashboard_address=None
+            )
+            client = Client(cluster)
+        try:
+            futures = [
+                client.submit(tile, spec, w, f, cache_dir, threads_per_task, pure=False)
+                for w, f in todo
+            ]
+            client.gather(futures)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    results = [[tile(spec, w, f, cache_dir) for f in fs] for w in omegas]
+    return {
+        key: np.array([[r[key] for r in row] for row in results])
+        for key in ("safe_fraction", "integrity_radius", "pull_in_fraction", "escaped_fraction")
+    }

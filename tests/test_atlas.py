@@ -1,0 +1,39 @@
+"""The safety atlas on a two-worker LocalCluster, and its resume after an interrupted run."""
+
+import numpy as np
+
+from pullin.atlas import AtlasSpec, missing_tiles, safety_atlas, tile
+from pullin.cache import cache_path
+
+SPEC = AtlasSpec(
+    alpha=0.5, Vd=0.01, c=0.0, x_range=(-0.4, 0.55), v_range=(-0.4, 0.4), grid=12, periods=40
+)
+OMEGAS = [1.2, 1.3]
+FS = [0.1, 0.3]
+
+
+def test_atlas_on_two_workers_then_resume(tmp_path):
+    atlas = safety_atlas(SPEC, OMEGAS, FS, tmp_path, n_workers=2)
+    assert atlas["safe_fraction"].shape == (2, 2)
+    assert np.all((atlas["safe_fraction"] > 0) & (atlas["safe_fraction"] <= 1))
+    # a stronger forcing leaves less safe area
+    assert np.all(atlas["safe_fraction"][:, 1] < atlas["safe_fraction"][:, 0])
+    assert missing_tiles(SPEC, OMEGAS, FS, tmp_path) == []
+    # the same tile computed serially equals the worker's result
+    serial = tile(SPEC, 1.3, 0.3, str(tmp_path / "serial"))
+    assert serial["safe_fraction"] == atlas["safe_fraction"][1, 1]
+
+    # an interrupted run: two tiles never written, and a stray temporary file of one in flight
+    for w, f in [(1.2, 0.3), (1.3, 0.1)]:
+        path = cache_path("atlas", {"spec": SPEC, "omega": w, "f": f}, tmp_path)
+        path.unlink()
+    (tmp_path / ".atlas-interrupted.npz.123.tmp").write_bytes(b"half a file")
+    kept = {p.name: p.stat().st_mtime_ns for p in tmp_path.glob("atlas-*.npz")}
+    assert sorted(missing_tiles(SPEC, OMEGAS, FS, tmp_path)) == [(1.2, 0.3), (1.3, 0.1)]
+    again = safety_atlas(SPEC, OMEGAS, FS, tmp_path, n_workers=2)
+    for key in atlas:
+        np.testing.assert_array_equal(again[key], atlas[key])
+    # the tiles that were there were not recomputed
+    assert {
+        p.name: p.stat().st_mtime_ns for p in tmp_path.glob("atlas-*.npz") if p.name in kept
+    } == kept
