@@ -66,6 +66,7 @@ from pullin.bounds import a_alpha
 from pullin.cache import cache_directory
 from pullin.integrity import gim, integrity_factor, lim
 from pullin.notebook import Outputs, check_parameters
+from pullin.orbits import symmetric_orbits
 from pullin.plotting import apply_style
 
 cfg = check_parameters(
@@ -125,10 +126,15 @@ for omega in cfg.profile_omegas:
             atts.append(attractor("T", find_orbit(pc, 1, (0.03, 0.0))))
         except (OrbitNotFound, ValueError):
             pass
-        try:
-            atts.append(attractor("3T", find_orbit(pc, 3, (-0.23, 0.0))))
-        except (OrbitNotFound, ValueError):
-            pass
+        # the 3T attractor continues the elliptic symmetric 3T orbit of the conservative map
+        for conservative in symmetric_orbits(p0, 3, tuple(cfg.x_range)):
+            if not conservative.stable:
+                continue
+            try:
+                atts.append(attractor("3T", find_orbit(pc, 3, conservative.points[0])))
+                break
+            except (OrbitNotFound, ValueError):
+                continue
         measures = {}
         if atts:
             res = basins(pc, X, V, atts, cfg.basin_periods)
