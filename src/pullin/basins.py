@@ -18,20 +18,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from .integrate import (
     DEFAULT_STEPS_PER_PERIOD,
-    TILE,
     Fate,
     _check_int,
-    _initial_conditions,
-    _scan_kernel,
-    _thresholds,
+    _run,
     map_jacobian,
     section_orbits,
     stroboscopic_map,
-    tables,
 )
 from .model import Params
 from .orbits import OrbitNotFound, PeriodicOrbit, find_orbit
@@ -141,24 +136,12 @@ def basins(
     for a in attractors:
         if a.orbit.params != params:
             raise ValueError(f"attractor {a.name} belongs to other parameters")
-    x0, v0 = _initial_conditions(x0, v0)
-    shape = x0.shape
-    x, v = x0.ravel().copy(), v0.ravel().copy()
-    m = x.size
-    tab = tables(params, steps_per_period)
-    pull_in_x, escape_x = _thresholds(params, None, None)
-    model = (params.alpha, params.cubic, pull_in_x, escape_x)
-    amp = np.abs(x)
-    fate = np.zeros(m, dtype=np.int8)
-    fate[x >= pull_in_x] = Fate.PULL_IN
-    fate[(fate == 0) & (x <= escape_x) & (v <= 0)] = Fate.ESCAPED
-    when = np.zeros(m, dtype=np.int64)
-    settle = np.full(m, -1, dtype=np.int64)
-    settle[fate != 0] = 0
-    record = np.empty((0, 1, 2))
-    packed = tab.packed()
+    settle = None
 
-    def capture(done):
+    def capture(done, x, v, fate):
+        nonlocal settle
+        if settle is None:
+            settle = np.where(fate != 0, 0, -1).astype(np.int64)
         alive = np.flatnonzero(fate == 0)
         for j, a in enumerate(attractors):
             if alive.size == 0:
@@ -173,42 +156,29 @@ def basins(
             settle[hit] = done
             alive = alive[~inside]
 
-    done = 0
-    if early:
-        capture(0)
-    work = 0
-    show = (m * periods * steps_per_period > 2e9) if progress is None else bool(progress)
-    with tqdm(total=periods, unit="period", disable=not show, desc="basins", leave=False) as bar:
-        while done < periods:
-            active = np.flatnonzero(fate == 0)
-            if active.size == 0:
-                bar.update(periods - done)
-                break
-            k = min(CHECK_EVERY if early else periods, periods - done)
-            work += active.size * k
-            _scan_kernel(
-                x,
-                v,
-                amp,
-                fate,
-                when,
-                active,
-                k,
-                done,
-                steps_per_period,
-                packed,
-                model,
-                TILE,
-                record,
-            )
-            died = active[fate[active] != 0]
-            settle[died] = (when[died] + steps_per_period - 1) // steps_per_period
-            done += k
-            if early:
-                capture(done)
-            bar.update(k)
+    res, _, _, work = _run(
+        params,
+        x0,
+        v0,
+        periods,
+        steps_per_period,
+        "bm4",
+        None,
+        None,
+        progress,
+        False,
+        chunk=CHECK_EVERY if early else periods,
+        after_chunk=capture if early else None,
+        desc="basins",
+    )
+    shape = res.fate.shape
+    fate = res.fate.ravel()
+    x, v = res.x.ravel(), res.v.ravel()
     if not early:
-        capture(periods)
+        capture(periods, x, v, fate)
+    died = (fate == Fate.PULL_IN) | (fate == Fate.ESCAPED)
+    settle[died] = res.exit_period.ravel()[died]
+    m = fate.size
     label = np.full(m, -1, dtype=np.int64)
     names = [a.name for a in attractors] + ["PULL_IN", "ESCAPED", "UNSETTLED"]
     for j in range(len(attractors)):

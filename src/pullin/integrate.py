@@ -347,8 +347,25 @@ def _thresholds(params: Params, pull_in_x, escape_x) -> tuple[float, float]:
 
 
 def _run(
-    params, x0, v0, periods, steps_per_period, scheme, pull_in_x, escape_x, progress, record_orbits
+    params,
+    x0,
+    v0,
+    periods,
+    steps_per_period,
+    scheme,
+    pull_in_x,
+    escape_x,
+    progress,
+    record_orbits,
+    *,
+    chunk=None,
+    after_chunk=None,
+    desc="scan",
 ):
+    """The ensemble loop behind scan, section_orbits and basins: chunks of periods (default
+    sized for the progress bar); ``after_chunk(done, x, v, fate)``, if given, runs before the
+    first chunk and after each, and may end trajectories by giving them a fate code >= 3.
+    Returns (ScanResult, record, when, lane-periods integrated)."""
     if not isinstance(params, Params):
         raise TypeError(f"params must be a pullin.Params, got {type(params).__name__}")
     periods = _check_int("periods", periods, 1)
@@ -370,17 +387,20 @@ def _run(
     work = float(n) * periods * steps_per_period
     show = work > PROGRESS_WORK if progress is None else bool(progress)
     # chunks of periods: the progress bar moves and finished trajectories leave the ensemble
-    chunk = max(1, min(periods, int(2e8 // (n * steps_per_period))))
+    chunk = chunk or max(1, min(periods, int(2e8 // (n * steps_per_period))))
     packed = tab.packed()
     model = (params.alpha, params.cubic, pull_in_x, escape_x)
-    done = 0
-    with tqdm(total=periods, unit="period", disable=not show, desc="scan", leave=False) as bar:
+    done = lane_periods = 0
+    if after_chunk is not None:
+        after_chunk(0, x, v, fate)
+    with tqdm(total=periods, unit="period", disable=not show, desc=desc, leave=False) as bar:
         while done < periods:
             k = min(chunk, periods - done)
             active = np.flatnonzero(fate == 0)
             if active.size == 0:
                 bar.update(periods - done)
                 break
+            lane_periods += active.size * k
             _scan_kernel(
                 x,
                 v,
@@ -397,6 +417,8 @@ def _run(
                 record,
             )
             done += k
+            if after_chunk is not None:
+                after_chunk(done, x, v, fate)
             bar.update(k)
     exit_period = np.where(fate == 0, -1, (when + steps_per_period - 1) // steps_per_period)
     result = ScanResult(
@@ -412,7 +434,7 @@ def _run(
         x.reshape(shape),
         v.reshape(shape),
     )
-    return result, record, when
+    return result, record, when, lane_periods
 
 
 def scan(
@@ -453,7 +475,7 @@ def section_orbits(params: Params, x0, v0, periods: int, **options) -> list[Orbi
     v0 = np.atleast_1d(np.asarray(v0, dtype=float))
     if x0.ndim != 1 or v0.ndim != 1:
         raise ValueError("section_orbits takes 1-d arrays x0 and v0")
-    res, record, _ = _run(
+    res, record, _, _ = _run(
         params,
         x0,
         v0,
