@@ -74,11 +74,8 @@ cfg = check_parameters(
         "steps": (8, 4096),
         "steps_per_period": (8, 4096),
     },
+    intervals=("x_range", "v_range"),
 )
-for key in ("x_range", "v_range"):
-    pair = getattr(cfg, key)
-    if len(pair) != 2 or pair[0] >= pair[1]:
-        raise ValueError(f"{cfg.params_file}: {key} = {pair} must be [low, high] with low < high")
 if max(cfg.horizons) > cfg.periods:
     raise ValueError(f"{cfg.params_file}: horizons = {cfg.horizons} must not exceed periods")
 apply_style()

@@ -71,11 +71,8 @@ cfg = check_parameters(
         "sweep_grid": (2, 4000),
         "steps_per_period": (16, 4096),
     },
+    intervals=("x_range", "v_range"),
 )
-for key in ("x_range", "v_range"):
-    pair = getattr(cfg, key)
-    if len(pair) != 2 or pair[0] >= pair[1]:
-        raise ValueError(f"{cfg.params_file}: {key} = {pair} must be [low, high] with low < high")
 apply_style()
 out = Outputs(
     cfg.figure_dir,

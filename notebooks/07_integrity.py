@@ -89,6 +89,7 @@ cfg = check_parameters(
         "n_workers": (1, 256),
         "scaling_tiles": (1, 1000),
     },
+    intervals=("x_range", "v_range"),
 )
 apply_style()
 out = Outputs(

@@ -39,6 +39,14 @@ def test_check_parameters_names_the_key(values, message):
         check_parameters(_namespace(**values), ranges={"x": (0, 2), "xs": (0, 1)})
 
 
+def test_check_parameters_checks_intervals():
+    ns = _namespace(xs=[0.1, 0.2])
+    assert check_parameters(ns, intervals=("xs",)).xs == [0.1, 0.2]
+    for bad in ([0.2, 0.1], [0.1, 0.2, 0.3]):
+        with pytest.raises(ParameterError, match=r"xs = .* must be \[low, high\] with low < high"):
+            check_parameters(_namespace(xs=bad), intervals=("xs",))
+
+
 def test_check_parameters_reads_the_file(tmp_path):
     f = tmp_path / "p.yaml"
     f.write_text("n: 3\nx: 0.5\nflag: false\nxs: [0.1, 0.2]\nbogus: 1\n")

@@ -65,17 +65,20 @@ def _coerce(key: str, value, annotation, where: str):
 
 
 def check_parameters(
-    namespace: dict, ranges: Mapping[str, tuple[float, float]] | None = None
+    namespace: dict,
+    ranges: Mapping[str, tuple[float, float]] | None = None,
+    intervals: tuple[str, ...] = (),
 ) -> types.SimpleNamespace:
     """Validate a notebook's parameters, called in the cell after its ``parameters`` cell with
     ``globals()``: every annotated name of that cell is a parameter. The YAML file named by
     ``params_file`` (if any) may only set those names; each value must have its annotation's
     type (an int is accepted for a float) and lie in ``ranges[key] = (low, high)``
-    (inclusive; for a list, every item). Raises ParameterError naming the key and the file.
+    (inclusive; for a list, every item); each key of ``intervals`` must be a pair [low, high]
+    with low < high. Raises ParameterError naming the key and the file.
     Returns the checked values as a namespace (floats coerced)."""
     annotations = namespace.get("__annotations__", {})
     ranges = dict(ranges or {})
-    for key in ranges:
+    for key in (*ranges, *intervals):
         if key not in annotations:
             raise TypeError(f"range given for {key!r}, which is not an annotated parameter")
     params_file = namespace.get("params_file", "")
@@ -112,6 +115,8 @@ def check_parameters(
                     raise ParameterError(
                         f"{where}: {key} = {value!r} is out of range [{low}, {high}]"
                     )
+        if key in intervals and (len(value) != 2 or not value[0] < value[1]):
+            raise ParameterError(f"{where}: {key} = {value!r} must be [low, high] with low < high")
         checked[key] = value
     return types.SimpleNamespace(**checked)
 
