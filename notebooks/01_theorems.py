@@ -436,14 +436,16 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The bounds explorer: move lambda, delta and alpha (and omega, c and the initial condition) to
+# see which theorem or lemma of sections 2-3 applies and what the simulation does. It runs only
+# when `interactive` is true (every params file sets it false).
 
 # %%
 if cfg.interactive:
-    import ipywidgets as widgets
+    from IPython.display import display
 
-    @widgets.interact(lam=(0.01, 1.0, 0.01), delta=(0.0, 0.95, 0.05), alpha=(0.0, 3.0, 0.1))
-    def verdict(lam=0.3, delta=cfg.delta, alpha=cfg.alpha):
-        p = Params.from_lambda_delta(alpha, lam, delta, cfg.omega)
-        th = theorem_2_1(p.restoring_force, p.V_min, p.V_max)
-        res = scan(p, X0, V0, cfg.periods)
-        print(th.verdict.value, "| pull-in fraction", round(res.fraction(Fate.PULL_IN), 3))
+    from pullin.widgets import BoundsExplorer
+
+    explorer = BoundsExplorer(alpha=cfg.alpha, delta=cfg.delta, omega=cfg.omega)
+    display(explorer)

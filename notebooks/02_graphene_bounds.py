@@ -60,7 +60,6 @@ from pullin.bounds import (
     pull_in_sufficient_lambda,
     range_bound,
     sknw19_lambda_squared,
-    theorem_2_1,
     upper_amplitude_bound,
 )
 from pullin.notebook import Outputs, check_parameters
@@ -468,15 +467,16 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The bounds explorer at this notebook's alpha and omega: the (alpha, lambda) plane at the
+# current delta with the thresholds of Theorem 3.1, SKNW19 and the pull-in lemma, the list of
+# results that apply, and x(t) from the chosen initial condition.
 
 # %%
 if cfg.interactive:
-    import ipywidgets as widgets
+    from IPython.display import display
 
-    @widgets.interact(lam=(0.01, 1.0, 0.01), delta=(0.0, 0.95, 0.05), alpha=(0.0, 3.0, 0.1))
-    def bounds_at(lam=0.3, delta=0.3, alpha=cfg.alpha):
-        p = Params.from_lambda_delta(alpha, lam, delta, cfg.omega)
-        th = theorem_2_1(p.restoring_force, p.V_min, p.V_max)
-        fate = fates_from_rest([p], cfg.periods)[0][0]
-        print(f"V_M^2 = {p.V_max**2:.4f} vs A_alpha = {a_alpha(alpha):.4f}: {th.verdict.value}")
-        print(f"from rest: {Fate(fate).name} within {cfg.periods} periods")
+    from pullin.widgets import BoundsExplorer
+
+    explorer = BoundsExplorer(alpha=cfg.alpha, omega=cfg.omega, alpha_max=cfg.alpha_max)
+    display(explorer)

@@ -280,19 +280,21 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The section explorer: sliders for omega, c, alpha, Vd, f and the number of periods; a click on
+# the section launches an orbit from that point and reports its fate and period; "overlay nT"
+# draws the T and nT orbits that the orbit finder returns (o elliptic or stable, x hyperbolic).
 
 # %%
 if cfg.interactive:
-    import ipywidgets as widgets
+    from IPython.display import display
 
-    @widgets.interact(omega=(1.15, 1.4, 0.005), periods=(50, 2000, 50))
-    def section(omega=1.3, periods=300):
-        x0 = np.linspace(cfg.x_min, cfg.x_max, cfg.orbits_per_line)
-        orbits = section_orbits(section4(omega), x0, np.zeros_like(x0), periods)
-        _fig, ax = plt.subplots(figsize=(5, 4.5))
-        for o in orbits:
-            if o.fate == Fate.BOUNDED:
-                ax.plot(o.points[:, 0], o.points[:, 1], ",")
-        ax.set_xlabel("x")
-        ax.set_ylabel("v")
-        plt.show()
+    from pullin.widgets import SectionExplorer
+
+    explorer = SectionExplorer(
+        section4(cfg.omegas[-1]),
+        x_range=(cfg.x_min, cfg.x_max),
+        seeds=cfg.orbits_per_line,
+        periods=min(cfg.periods, 300),
+    )
+    display(explorer)

@@ -226,17 +226,15 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The amplitude map at low resolution for any parameters; drag a box on it to recompute that
+# region at a higher resolution ("full view" returns).
 
 # %%
 if cfg.interactive:
-    import ipywidgets as widgets
+    from IPython.display import display
 
-    @widgets.interact(omega=(1.15, 1.4, 0.01), periods=(50, 1000, 50), grid=(20, 200, 10))
-    def amplitude(omega=cfg.omega, periods=200, grid=80):
-        q = p.replace(omega=omega)
-        X, V = np.meshgrid(np.linspace(*cfg.x_range, grid), np.linspace(*cfg.v_range, grid))
-        res = scan(q, X, V, periods)
-        _fig, ax = plt.subplots(figsize=(5, 4))
-        ax.pcolormesh(X, V, np.where(res.fate == Fate.BOUNDED, res.amplitude, np.nan))
-        ax.set_title(f"bounded {res.bounded_fraction:.3f}")
-        plt.show()
+    from pullin.widgets import MapExplorer
+
+    explorer = MapExplorer(p, x_range=cfg.x_range, v_range=cfg.v_range, quantity="amplitude")
+    display(explorer)

@@ -52,7 +52,7 @@ from pullin import Params, find_orbit
 from pullin.basins import attractor, basins, discover
 from pullin.cache import cached
 from pullin.notebook import Outputs, check_parameters
-from pullin.plotting import apply_style
+from pullin.plotting import BASIN_COLORS, apply_style, basin_colors
 
 cfg = check_parameters(
     globals(),
@@ -81,14 +81,6 @@ out = Outputs(
     tables=["basin_fractions", "basin_fraction_errors", "basins_vs_damping"],
 )
 N = cfg.steps_per_period
-COLORS = {
-    "T": "#1f5fbf",
-    "3T": "#d62728",
-    "PULL_IN": "#ffffff",
-    "ESCAPED": "#bbbbbb",
-    "UNSETTLED": "#000000",
-}
-EXTRA = ["#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
 
 
 def model(c):
@@ -163,7 +155,7 @@ unsettled = fractions["UNSETTLED"]
 print("fractions:", {k: round(v, 4) for k, v in fractions.items()})
 
 # %%
-colors = [COLORS.get(name) or EXTRA[i % len(EXTRA)] for i, name in enumerate(names)]
+colors = basin_colors(names)
 cmap = plt.matplotlib.colors.ListedColormap(colors)
 X, V = grid_of(cfg.grid)
 fig, ax = plt.subplots(figsize=(6.2, 5.4))
@@ -259,8 +251,8 @@ print(np.round(rows, 4))
 
 # %%
 fig, ax = plt.subplots(figsize=(5.2, 3.4))
-ax.semilogx(rows[:, 0], rows[:, 2], "o-", color=COLORS["T"], label="T basin")
-ax.semilogx(rows[:, 0], rows[:, 3], "s-", color=COLORS["3T"], label="3T basin")
+ax.semilogx(rows[:, 0], rows[:, 2], "o-", color=BASIN_COLORS["T"], label="T basin")
+ax.semilogx(rows[:, 0], rows[:, 3], "s-", color=BASIN_COLORS["3T"], label="3T basin")
 ax.semilogx(rows[:, 0], rows[:, 4], "^-", color="#dd8452", label="pull-in")
 ax.axvline(7.889648569e-3, color="k", ls=":", lw=0.8)
 ax.text(7.9e-3, 0.5, " 3T fold", fontsize=7)
@@ -276,18 +268,19 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The basin map at low resolution: the attractors are found afresh for each parameter set (the
+# stable T orbit, and the 3T or any other orbit up to 20T by the fallback). It starts at c = 0.005,
+# where 600 periods settle nearly every trajectory; at smaller c raise `periods` (the settling
+# time grows as 1/c). Drag a box to zoom.
 
 # %%
 if cfg.interactive:
-    import ipywidgets as widgets
+    from IPython.display import display
 
-    @widgets.interact(c=(0.0005, 0.0075, 0.0005), grid=(20, 120, 10))
-    def explore(c=cfg.c, grid=50):
-        q = model(c)
-        atts = [
-            attractor("T", find_orbit(q, 1, (0.03, 0.0))),
-            attractor("3T", find_orbit(q, 3, (-0.23, 0.0))),
-        ]
-        Xg, Vg = grid_of(grid)
-        res = basins(q, Xg, Vg, atts, int(cfg.periods * cfg.c / c))
-        print(res.fractions())
+    from pullin.widgets import MapExplorer
+
+    explorer = MapExplorer(
+        model(0.005), x_range=cfg.x_range, v_range=cfg.v_range, quantity="basins", periods=600
+    )
+    display(explorer)

@@ -431,16 +431,16 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The section at omega = 1.21 with the 3T and 4T orbits overlaid: raise c and watch each stable
+# orbit (o) approach its saddle partner (x) and vanish at its c* (the overlay then says "none
+# found"), as in the table above.
 
 # %%
 if cfg.interactive:
-    import ipywidgets as widgets
+    from IPython.display import display
 
-    @widgets.interact(omega=(1.2, 1.38, 0.005), n=(3, 12, 1))
-    def fold_at(omega=1.21, n=3):
-        for orbit in (o for o in symmetric_orbits(section4(omega), n) if o.stable):
-            try:
-                fold = critical_damping(section4(omega), n, orbit.points[0])
-                print(f"{n}T orbit at {np.round(orbit.points[0], 4)}: c* = {fold.value:.4g}")
-            except OrbitNotFound as err:
-                print(err)
+    from pullin.widgets import SectionExplorer
+
+    explorer = SectionExplorer(section4(1.21), overlay=(3, 4), periods=300)
+    display(explorer)

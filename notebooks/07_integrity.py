@@ -286,13 +286,20 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The safe basin (bounded initial conditions, coloured by amplitude) whose integrity this
+# notebook measures, for any forcing; drag a box to zoom into its eroded edge.
 
 # %%
 if cfg.interactive:
-    import ipywidgets as widgets
+    from IPython.display import display
 
-    @widgets.interact(omega=(1.1, 1.45, 0.01), f=(0.05, 0.45, 0.01))
-    def integrity_at(omega=1.3, f=0.3):
-        p = Params(alpha=cfg.alpha, Vd=cfg.Vd, f=f, omega=omega)
-        safe = scan(p, X, V, cfg.bounded_periods).fate == 0
-        print(f"GIM {gim(safe, xs, vs):.3f}, IF {integrity_factor(safe, xs, vs):.3f}")
+    from pullin.widgets import MapExplorer
+
+    explorer = MapExplorer(
+        Params(alpha=cfg.alpha, Vd=cfg.Vd, f=0.3, omega=1.3),
+        x_range=cfg.x_range,
+        v_range=cfg.v_range,
+        quantity="amplitude",
+    )
+    display(explorer)

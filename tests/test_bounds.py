@@ -3,7 +3,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from pullin import Params
+from pullin import Fate, Params, bounds, scan
 from pullin.bounds import (
     Verdict,
     a_alpha,
@@ -132,3 +132,46 @@ def test_amplitude_lemmas_on_damped_T_periodic_solutions(alpha, c, omega, printe
     assert bool(swing <= range_bound(*args, printed=True)) is printed_holds
     if alpha > 1:
         assert_allclose(range_bound(*args), np.sqrt(p.period) * range_bound(*args, printed=True))
+
+
+def _finding(found, name):
+    (f,) = [f for f in found if f.result == name]
+    return f
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.5, 2.0])
+@pytest.mark.parametrize("lam", [0.05, 0.2, 0.3, 0.6, 1.3, 2.5])
+@pytest.mark.parametrize("delta", [0.0, 0.3, 0.8])
+def test_findings_agree_with_the_theorems_and_the_simulation(alpha, lam, delta):
+    """What ``findings`` says applies is consistent: Theorem 3.1 implies Theorem 2.1's EXISTS
+    (A_alpha is the maximum of h (1-x)^2 on [0, 1)); an applying pull-in lemma means pull-in
+    from rest in the simulation; SKNW19's verdict from rest is the simulated fate."""
+    p = Params.from_lambda_delta(alpha, lam, delta, 1.3)
+    found = bounds.findings(p)
+    th = bounds.theorem_2_1(p.restoring_force, p.V_min, p.V_max)
+    assert _finding(found, "Theorem 2.1").applies == (th.verdict is not bounds.Verdict.INCONCLUSIVE)
+    if _finding(found, "Theorem 3.1").applies:
+        assert th.verdict is bounds.Verdict.EXISTS
+    assert _finding(found, "Theorem 3.1").applies == (p.V_max**2 <= bounds.a_alpha(alpha))
+    fate = scan(p, 0.0, 0.0, 200).fate
+    if _finding(found, "pull-in lemma").applies:
+        assert fate == Fate.PULL_IN
+    sknw = _finding(found, "SKNW19")
+    assert sknw.applies == (delta == 0)
+    if sknw.applies:
+        periodic = "periodic" in sknw.conclusion
+        assert periodic == (lam**2 < bounds.sknw19_lambda_squared(alpha))
+        assert (fate == Fate.BOUNDED) == periodic
+        assert _finding(found, "lemma T >= pi").applies == periodic
+    assert _finding(found, "Lemma 3.2").applies
+    assert not _finding(found, "Lemma 3.3 (corrected)").applies  # c = 0
+
+
+def test_findings_lemma_3_3_and_the_initial_condition():
+    p = Params.from_lambda_delta(0.5, 0.3, 0.3, 1.3, c=0.05)
+    found = bounds.findings(p, x0=-0.1, v0=0.0)
+    swing = bounds.range_bound(0.5, p.V_min, p.V_max, p.period, 0.05)
+    lemma = _finding(found, "Lemma 3.3 (corrected)")
+    assert lemma.applies and f"{swing:.4g}" in lemma.conclusion
+    assert not _finding(found, "pull-in lemma").applies  # x0 < 0 is outside its hypotheses
+    assert not _finding(found, "SKNW19").applies

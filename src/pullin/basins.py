@@ -29,7 +29,7 @@ from .integrate import (
     stroboscopic_map,
 )
 from .model import Params
-from .orbits import OrbitNotFound, PeriodicOrbit, find_orbit
+from .orbits import OrbitNotFound, PeriodicOrbit, find_orbit, recurrence_period
 
 CAPTURE_START = 0.05  # first capture radius tried (in the ellipse's own coordinates)
 CHECK_EVERY = 5  # periods between capture checks
@@ -218,12 +218,8 @@ def discover(
     for i in rng.permutation(unsettled)[:samples]:
         (trace,) = section_orbits(params, [result.x.flat[i]], [result.v.flat[i]], look)
         pts = trace.points
-        if pts.shape[0] < look + 1:
-            continue
-        for p in range(1, max_period + 1):
-            if np.hypot(*(pts[-1] - pts[-1 - p])) < 1e-3:
-                break
-        else:
+        p = recurrence_period(pts, max_period) if pts.shape[0] == look + 1 else None
+        if p is None:
             continue
         try:
             orbit = find_orbit(params, p, pts[-1], tol=1e-11)

@@ -11,7 +11,7 @@ from enum import Enum
 import numpy as np
 from scipy.optimize import brentq
 
-from .model import real_roots
+from .model import Params, real_roots
 
 # grid on (-inf, 1): geometric towards -inf, fine on [0, 1), stopping short of the plate
 _LEFT = -np.geomspace(1e6, 1e-9, 4000)
@@ -174,3 +174,87 @@ def range_bound(
         terms.append((alpha * V_M / (alpha - 1)) ** 2)
     factor = math.sqrt(period) if printed else period
     return factor / (2 * c) * min(terms)
+
+
+@dataclass(frozen=True)
+class Finding:
+    """What one result of sections 2-3 says about given parameters: ``applies`` is whether its
+    hypotheses hold (and its conclusion is therefore proved), ``conclusion`` says what follows
+    or why it does not apply."""
+
+    result: str
+    applies: bool
+    conclusion: str
+
+
+def findings(params: Params, x0: float = 0.0, v0: float = 0.0) -> list[Finding]:
+    """Each analytic result of sections 2-3 applied to ``params`` and the initial condition
+    (x0, v0): Theorem 2.1, Theorem 3.1, SKNW19, the pull-in lemma, the lemma T >= pi, Lemma 3.2
+    and Lemma 3.3 (corrected; see ``range_bound``). The bounds explorer shows this list."""
+    p = params
+    V_m, V_M = p.V_min, p.V_max
+    graphene = p.cubic == 0
+    at_rest = x0 == 0 and v0 == 0
+    constant = p.f == 0
+    th = theorem_2_1(p.restoring_force, V_m, V_M)
+    if th.verdict is Verdict.EXISTS:
+        why = f"{th.verdict.value}: h = V_M^2/(1-x)^2 has the root x_l = {th.upper_roots[0]:.4g}"
+    elif th.verdict is Verdict.NONE:
+        why = f"{th.verdict.value}: h = V_m^2/(1-x)^2 has no root in (-inf, 1)"
+    elif th.h_roots.size == 0:
+        why = f"{th.verdict.value}: h has no root in (-inf, 1)"
+    else:
+        why = (
+            f"{th.verdict.value}: h = V_M^2/(1-x)^2 has no root in [0, 1) and "
+            "h = V_m^2/(1-x)^2 has one in (-inf, 1)"
+        )
+    out = [Finding("Theorem 2.1", th.verdict is not Verdict.INCONCLUSIVE, why)]
+    if graphene:
+        A = a_alpha(p.alpha)
+        ok = V_M**2 <= A
+        sign = "<=" if ok else ">"
+        tail = "a T-periodic solution exists" if ok else "decides nothing"
+        out.append(
+            Finding("Theorem 3.1", ok, f"V_M^2 = {V_M**2:.4g} {sign} A_alpha = {A:.4g}: {tail}")
+        )
+        L = sknw19_lambda_squared(p.alpha)
+        if constant and p.c == 0 and at_rest:
+            fate = "periodic" if p.Vd**2 < L else "pull-in"
+            out.append(Finding("SKNW19", True, f"lambda^2 = {p.Vd**2:.4g} vs {L:.4g}: {fate}"))
+        else:
+            out.append(Finding("SKNW19", False, "needs delta = 0, c = 0 and the start at rest"))
+        if p.Vd > 0 and abs(p.delta) < 1 and x0 >= 0 and v0 >= 0:
+            lam_p = pull_in_sufficient_lambda(p.alpha, p.delta)
+            ok = p.Vd > lam_p
+            tail = "pull-in in finite time" if ok else "below it, the lemma decides nothing"
+            out.append(Finding("pull-in lemma", ok, f"lambda = {p.Vd:.4g} vs {lam_p:.4g}: {tail}"))
+        else:
+            out.append(
+                Finding("pull-in lemma", False, "needs lambda > 0, |delta| < 1, x0 >= 0, v0 >= 0")
+            )
+        if constant and p.c == 0 and at_rest and 0 < p.Vd**2 < L:
+            period = free_period(p.alpha, p.Vd)
+            out.append(Finding("lemma T >= pi", True, f"the motion from rest has T = {period:.5g}"))
+        else:
+            out.append(
+                Finding("lemma T >= pi", False, "needs delta = 0, c = 0, rest, lambda^2 < SKNW19")
+            )
+        top = upper_amplitude_bound(p.alpha, V_m)
+        low = "-inf" if p.alpha == 0 else f"{-1 / p.alpha:.4g}"
+        out.append(
+            Finding(
+                "Lemma 3.2",
+                True,
+                f"every periodic solution has max x <= {low} or max x <= {top:.4g}",
+            )
+        )
+        if p.c > 0 and V_m > 0 and p.alpha > 0:
+            swing = range_bound(p.alpha, V_m, V_M, p.period, p.c)
+            out.append(
+                Finding("Lemma 3.3 (corrected)", True, f"a periodic solution swings <= {swing:.4g}")
+            )
+        else:
+            out.append(
+                Finding("Lemma 3.3 (corrected)", False, "needs c > 0, V_m > 0 and alpha > 0")
+            )
+    return out

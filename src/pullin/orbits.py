@@ -277,6 +277,20 @@ def find_orbit(
     )
 
 
+def recurrence_period(points, max_period: int = 20, tol: float = 1e-3) -> int | None:
+    """The smallest p <= ``max_period`` with |z_k - z_(k-p)| < ``tol`` at the last section point
+    z_k of ``points`` ((k + 1, 2), an orbit of P), or None: the period an orbit has settled on,
+    a guess for ``find_orbit``. None also when the orbit is shorter than max_period + 1."""
+    points = np.asarray(points, dtype=float)
+    max_period = _check_int("max_period", max_period, 1)
+    if points.ndim != 2 or points.shape[1] != 2:
+        raise ValueError(f"points has shape {points.shape}: an orbit of P is (k + 1, 2)")
+    for p in range(1, min(max_period, points.shape[0] - 1) + 1):
+        if np.hypot(*(points[-1] - points[-1 - p])) < tol:
+            return p
+    return None
+
+
 def find_orbits(params: Params, period: int, guesses, **options) -> list[PeriodicOrbit]:
     """The distinct nT orbits that Newton reaches from ``guesses`` (an (m, 2) array), in the
     order first found; guesses that fail or land on a known orbit are dropped. Two orbits are

@@ -15,6 +15,22 @@ from .integrate import Fate
 # one colour per fate, shared by every fate map (pull-in and escape are told apart)
 FATE_COLORS = {Fate.BOUNDED: "#4c72b0", Fate.PULL_IN: "#dd8452", Fate.ESCAPED: "#8c8c8c"}
 
+# basin maps: the central T orbit blue, the 3T orbit red, other attractors in EXTRA_COLORS
+BASIN_COLORS = {
+    "T": "#1f5fbf",
+    "3T": "#d62728",
+    "PULL_IN": "#ffffff",
+    "ESCAPED": "#bbbbbb",
+    "UNSETTLED": "#000000",
+}
+EXTRA_COLORS = ("#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
+
+
+def basin_colors(names) -> list[str]:
+    """One colour per label of a ``basins.BasinResult`` (its ``names``), in order."""
+    return [BASIN_COLORS.get(n) or EXTRA_COLORS[i % len(EXTRA_COLORS)] for i, n in enumerate(names)]
+
+
 STYLE = {
     "figure.dpi": 110,
     "savefig.dpi": 150,

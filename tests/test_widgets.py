@@ -1,0 +1,190 @@
+"""The explorers' callbacks driven from Python: a control change, a click or a dragged box
+redraws, and what is plotted is what the package computes for the new parameters."""
+
+import asyncio
+
+import numpy as np
+import pytest
+from matplotlib.backend_bases import MouseEvent
+from numpy.testing import assert_allclose, assert_array_equal
+
+from pullin import Fate, Params, find_orbit, scan, section_orbits
+from pullin.basins import basins
+from pullin.orbits import OrbitKind, recurrence_period
+from pullin.widgets import BoundsExplorer, Debouncer, MapExplorer, SectionExplorer
+
+
+def _pixels(explorer) -> np.ndarray:
+    explorer.canvas.draw()
+    return np.asarray(explorer.canvas.buffer_rgba()).copy()
+
+
+def _mouse(explorer, name, x, y):
+    px, py = explorer.ax.transData.transform((x, y))
+    MouseEvent(name, explorer.canvas, px, py, button=1)._process()
+
+
+def test_debouncer_coalesces_calls_in_a_running_loop():
+    calls, errors = [], []
+    bounce = Debouncer(lambda: calls.append(1), 0.05, errors.append)
+
+    async def burst():
+        for _ in range(5):  # a slider moved five times within the delay
+            bounce()
+            await asyncio.sleep(0.005)
+        assert bounce.pending and not calls
+        await asyncio.sleep(0.2)
+
+    asyncio.run(burst())
+    assert calls == [1] and not errors and not bounce.pending
+    bounce()  # no running loop: at once
+    assert calls == [1, 1]
+
+
+def test_debouncer_reports_errors_of_scheduled_calls():
+    errors = []
+
+    def fail():
+        raise ValueError("omega = -1 is out of range")
+
+    bounce = Debouncer(fail, 0.01, errors.append)
+
+    async def once():
+        bounce()
+        await asyncio.sleep(0.1)
+
+    asyncio.run(once())
+    assert [str(e) for e in errors] == ["omega = -1 is out of range"]
+    with pytest.raises(ValueError, match="delay = -1"):
+        Debouncer(fail, -1, errors.append)
+
+
+def test_recurrence_period():
+    cycle = np.array([[0.1, 0.0], [0.2, 0.1], [-0.1, 0.3]])
+    assert recurrence_period(np.tile(cycle, (10, 1))) == 3
+    assert recurrence_period(np.random.default_rng(0).uniform(size=(50, 2))) is None
+    assert recurrence_period(np.tile(cycle, (2, 1)), max_period=20) == 3  # short orbit
+    with pytest.raises(ValueError, match=r"shape \(4,\)"):
+        recurrence_period(np.zeros(4))
+
+
+@pytest.fixture(scope="module")
+def section(paper):
+    return SectionExplorer(paper, seeds=12, periods=60, overlay=(1, 3))
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3)
+
+
+def test_section_slider_redraws_the_model_section(section):
+    before = _pixels(section)
+    redraws = section.redraws
+    section.controls["omega"].value = 1.25
+    assert section.redraws == redraws + 1 and section.error is None
+    x0 = np.linspace(*section.x_range, 12)
+    orbits = section_orbits(section.params, x0, np.zeros(12), 60)
+    expected = np.concatenate([o.points for o in orbits if o.fate == Fate.BOUNDED])
+    assert section.params.omega == 1.25
+    assert_allclose(section.cloud.get_offsets(), expected, rtol=0, atol=0)
+    assert not np.array_equal(_pixels(section), before)
+    assert "omega = 1.25" in section.ax.get_title()
+    section.controls["omega"].value = 1.3
+
+
+def test_section_overlay_follows_damping(section):
+    """At c = 0 the central T orbit is elliptic; at c > 0 it is a stable focus with
+    det DP = exp(-c T), drawn where the finder puts it."""
+    (centre,) = [o for o in section.overlaid[1] if o.stable]
+    assert centre.kind is OrbitKind.ELLIPTIC
+    assert any(o.kind is OrbitKind.ELLIPTIC for o in section.overlaid[3])
+    section.controls["c"].value = 0.002
+    (focus,) = [o for o in section.overlaid[1] if o.stable]
+    assert focus.kind is OrbitKind.STABLE_FOCUS
+    assert_allclose(focus.det, np.exp(-0.002 * section.params.period), rtol=1e-10)
+    reference = find_orbit(section.params, 1, focus.points[0])
+    assert_allclose(focus.points, reference.points, atol=1e-9)
+    drawn = [a for a in section.orbit_artists if hasattr(a, "get_xdata")]
+    assert any(np.allclose(a.get_xdata(), focus.points[:, 0]) for a in drawn)
+    section.controls["c"].value = 0.0
+
+
+def test_section_click_launches_an_orbit(section):
+    centre = next(o for o in section.overlaid[1] if o.stable).points[0]
+    _mouse(section, "button_press_event", *centre)
+    assert section.launched[-1] == pytest.approx(tuple(centre))
+    assert "BOUNDED" in section.launch_reports[-1]
+    assert "ends near a 1T orbit (elliptic)" in section.launch_reports[-1]
+    assert_allclose(section.launch_artists.get_xdata()[0], centre[0])
+    section.launch(0.9, 0.0)  # beyond the hilltop saddle: pulls in at once
+    report = section.launch_reports[-1]
+    assert "PULL_IN" in report and report in section.status.value
+    section.launch(1.2, 0.0)  # past the plate: a clear error, no plot
+    assert "x0 = 1.2 is out of range" in section.error
+    assert "x0 = 1.2" in section.status.value
+    section.clear_launched()
+    assert section.launched == [] and section.error is None
+
+
+def test_map_explorer_amplitude_and_zoom(paper):
+    ex = MapExplorer(paper, resolution=16, zoom_resolution=24, periods=40)
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 16), np.linspace(-0.4, 0.4, 16))
+    res = scan(paper, X, V, 40)
+    assert_array_equal(ex.data, np.where(res.fate == Fate.BOUNDED, res.amplitude, np.nan))
+    assert ex.fractions["BOUNDED"] == res.bounded_fraction
+    before = _pixels(ex)
+    ex.controls["f"].value = 0.2  # weaker forcing: more initial conditions stay bounded
+    assert ex.fractions["BOUNDED"] > res.bounded_fraction
+    assert not np.array_equal(_pixels(ex), before)
+    _mouse(ex, "button_press_event", 0.0, -0.1)  # drag a box
+    _mouse(ex, "motion_notify_event", 0.2, 0.1)
+    _mouse(ex, "button_release_event", 0.2, 0.1)
+    (xl, xh), (vl, vh) = ex.region
+    assert_allclose([xl, xh, vl, vh], [0.0, 0.2, -0.1, 0.1], atol=1e-9)
+    assert ex.data.shape == (24, 24) and "(zoomed)" in ex.ax.get_title()
+    assert_allclose(ex.ax.get_xlim(), (xl, xh))
+    Xz, Vz = np.meshgrid(np.linspace(xl, xh, 24), np.linspace(vl, vh, 24))
+    assert_array_equal(ex.data, scan(ex.params, Xz, Vz, 40).amplitude)  # all bounded here
+    ex.reset()
+    assert ex.region == ex.full and ex.data.shape == (16, 16)
+    with pytest.raises(ValueError, match="x_max < 1"):
+        ex.zoom((0.5, 1.5), (0.0, 0.1))
+    with pytest.raises(ValueError, match="quantity = 'phase' is unknown"):
+        MapExplorer(paper, quantity="phase")
+
+
+def test_map_explorer_basins_find_the_t_and_3t_attractors(paper):
+    ex = MapExplorer(paper.replace(c=0.005), resolution=16, periods=400, quantity="basins")
+    assert ex.names[:2] == ("T", "3T")
+    atts = ex.attractors(ex.params)
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 16), np.linspace(-0.4, 0.4, 16))
+    res = basins(ex.params, X, V, atts, 400)
+    assert_array_equal(ex.data, res.label)
+    assert sum(ex.fractions.values()) == pytest.approx(1.0)
+    assert ex.fractions["T"] > 0.3 and ex.fractions["3T"] > 0.05
+    ex.controls["c"].value = 0.0  # area-preserving: no attractor, nothing settles
+    assert ex.names == ("PULL_IN", "ESCAPED", "UNSETTLED")
+    assert ex.fractions["UNSETTLED"] + ex.fractions["PULL_IN"] == pytest.approx(1.0)
+
+
+def test_bounds_explorer_reports_the_lemmas_and_the_simulation():
+    ex = BoundsExplorer(alpha=0.5, lam=0.3, delta=0.0, periods=20)
+    applies = {f.result for f in ex.findings if f.applies}
+    assert {"SKNW19", "lemma T >= pi", "Theorem 3.1"} <= applies
+    assert ex.fate == Fate.BOUNDED and "periodic" in ex.table.value
+    t, x = ex.motion_data
+    assert x.max() < 1 and t[-1] == pytest.approx(20 * ex.params.period)
+    ex.controls["lambda"].value = 1.3  # above sqrt(1 + alpha) = 1.22: the pull-in lemma
+    assert ex.fate == Fate.PULL_IN
+    assert "pull-in lemma" in {f.result for f in ex.findings if f.applies}
+    assert "PULL_IN" in ex.motion.get_title() and "pull-in lemma" in ex.status.value
+    assert ex.motion_data[0][-1] < 20 * ex.params.period  # stopped at pull-in
+
+
+def test_sliders_refuse_values_outside_their_range(paper):
+    with pytest.raises(ValueError, match=r"omega = 3.0 is out of range of its slider: 0.5 <="):
+        SectionExplorer(paper.replace(omega=3.0))
+    SectionExplorer(paper.replace(omega=3.0), ranges={"omega": (1.0, 4.0, 0.01)}, seeds=2)
+    with pytest.raises(ValueError, match="lambda = 2.0 is out of range"):
+        BoundsExplorer(lam=2.0)
