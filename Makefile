@@ -20,7 +20,7 @@ NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
 EXECUTED := $(NOTEBOOKS:%=build/executed/$(PROFILE)/%.ipynb)
 PACKAGE := $(wildcard src/pullin/*.py)
 
-.PHONY: help env test figures sync lab bench lint lock clean
+.PHONY: help env browser test figures sync lab bench lint lock clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk -F':.*?## ' '{printf "  make %-8s %s\n", $$1, $$2}'
@@ -36,8 +36,16 @@ $(STAMP): environment.lock pyproject.toml
 	$(PY) -c "import numba, numpy, pullin; print('env ok: numba', numba.__version__, 'numpy', numpy.__version__)"
 	touch $@
 
-test: env ## run the test suite (small grids; builds the env first)
+test: env browser ## run the test suite (small grids; builds the env, installs chromium if missing)
 	$(PY) -m pytest
+
+# the end-to-end test drives Debian's chromium (playwright from the lock downloads no browser)
+browser: ## install Debian's chromium for the browser test if it is missing (apt-get; root or sudo)
+	@command -v chromium >/dev/null || { \
+	  if [ "$$(id -u)" = 0 ]; then sudo=; else sudo=sudo; fi; \
+	  echo "installing Debian's chromium (apt-get)"; \
+	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq chromium >/dev/null; }
+	@chromium --version 2>/dev/null
 
 figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), build/figures/quick/ (PROFILE=quick)
 	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"

@@ -28,6 +28,22 @@ def figure_dir(profile: str, root: Path = ROOT) -> Path:
     return root / "figures" if profile == "paper" else root / "build" / "figures" / profile
 
 
+def _parameters(notebook: Path, profile: str, params_file, figures) -> dict:
+    """The profile's parameters for ``notebook``, with the file they came from and the figure
+    directory (both parameters of every notebook)."""
+    if profile not in PROFILES:
+        raise ValueError(f"profile = {profile!r} is unknown: choose one of {PROFILES}")
+    name = notebook.stem
+    params_file = Path(params_file or ROOT / "params" / profile / f"{name}.yaml").resolve()
+    if not params_file.is_file():
+        raise FileNotFoundError(f"{params_file}: no parameter file for {name} ({profile})")
+    loaded = yaml.safe_load(params_file.read_text()) or {}
+    if not isinstance(loaded, dict):
+        raise ValueError(f"{params_file}: must be a mapping of parameter names to values")
+    figures = Path(figures or figure_dir(profile)).resolve()
+    return {**loaded, "params_file": str(params_file), "figure_dir": str(figures)}
+
+
 def execute(
     notebook: str | os.PathLike,
     profile: str,
@@ -39,23 +55,14 @@ def execute(
     """Run one notebook under ``profile``; returns the executed .ipynb. Raises
     papermill.PapermillExecutionError (with the failing cell's error) when a cell fails."""
     notebook = Path(notebook).resolve()
-    if profile not in PROFILES:
-        raise ValueError(f"profile = {profile!r} is unknown: choose one of {PROFILES}")
+    parameters = _parameters(notebook, profile, params_file, figures)
     name = notebook.stem
-    params_file = Path(params_file or ROOT / "params" / profile / f"{name}.yaml").resolve()
-    if not params_file.is_file():
-        raise FileNotFoundError(f"{params_file}: no parameter file for {name} ({profile})")
-    loaded = yaml.safe_load(params_file.read_text()) or {}
-    if not isinstance(loaded, dict):
-        raise ValueError(f"{params_file}: must be a mapping of parameter names to values")
-    figures = Path(figures or figure_dir(profile)).resolve()
     executed = Path(executed or ROOT / "build" / "executed" / profile).resolve()
     executed.mkdir(parents=True, exist_ok=True)
     source = executed / f".{name}.input.ipynb"
     jupytext.write(jupytext.read(notebook), source)
     target = executed / f"{name}.ipynb"
     partial = executed / f".{name}.running.ipynb"
-    parameters = {**loaded, "params_file": str(params_file), "figure_dir": str(figures)}
     try:
         papermill.execute_notebook(
             str(source),
@@ -73,6 +80,39 @@ def execute(
         source.unlink(missing_ok=True)
     os.replace(partial, target)
     (executed / f"{name}.failed.ipynb").unlink(missing_ok=True)
+    return target
+
+
+def prepare(
+    notebook: str | os.PathLike,
+    profile: str,
+    target: str | os.PathLike,
+    *,
+    figures: str | os.PathLike | None = None,
+    **overrides,
+) -> Path:
+    """Write ``notebook`` as ``target`` (.ipynb) with the profile's parameters and
+    ``overrides`` (``interactive=True``, say) injected, not run: a notebook to open in
+    JupyterLab on the project's kernel. The parameters it was given go to ``target`` .yaml."""
+    notebook, target = Path(notebook).resolve(), Path(target).resolve()
+    parameters = _parameters(notebook, profile, None, figures)
+    loaded = yaml.safe_load(Path(parameters["params_file"]).read_text()) or {}
+    unknown = set(overrides) - set(loaded)
+    if unknown:
+        raise ValueError(f"overrides {sorted(unknown)} are not parameters of {notebook.name}")
+    # the notebook checks its injected values against the parameter file: write the file it ran
+    target.parent.mkdir(parents=True, exist_ok=True)
+    params_file = target.with_suffix(".yaml")
+    params_file.write_text(yaml.safe_dump({**loaded, **overrides}, sort_keys=False))
+    parameters = {**parameters, **overrides, "params_file": str(params_file)}
+    source = target.with_name(f".{target.stem}.input.ipynb")
+    jupytext.write(jupytext.read(notebook), source)
+    try:
+        papermill.execute_notebook(
+            str(source), str(target), parameters=parameters, kernel_name=KERNEL, prepare_only=True
+        )
+    finally:
+        source.unlink(missing_ok=True)
     return target
 
 

@@ -47,7 +47,7 @@ from .plotting import FATE_COLORS, STYLE, basin_colors
 
 DEBOUNCE_SECONDS = 0.15  # quiet time after the last control change before a redraw
 MODEL_RANGES = {  # slider (min, max, step) of each model parameter
-    "omega": (0.5, 2.5, 0.005),
+    "omega": (0.8, 1.8, 0.005),
     "c": (0.0, 0.02, 0.0001),
     "alpha": (0.0, 3.0, 0.05),
     "Vd": (-0.6, 0.6, 0.005),
@@ -233,13 +233,13 @@ class SectionExplorer(Explorer):
             options=list(range(1, 21)), value=tuple(overlay), description="overlay nT", rows=3
         )
         controls["overlay"].add_class("pullin-overlay")
-        self.clear_button = widgets.Button(description="clear launched orbits")
+        self.clear_button = widgets.Button(description="clear clicks")
         self.clear_button.on_click(lambda _: self.clear_launched())
         super().__init__(controls, (6.4, 5.0), extra=[self.clear_button], delay=delay)
         self.ax = self.axes[0]
         self.ax.set_xlabel("x")
         self.ax.set_ylabel("v = x'")
-        self.cloud = self.ax.scatter([], [], s=0.6, linewidths=0, rasterized=True)
+        self.cloud = self.ax.scatter([], [], s=1.5, linewidths=0, rasterized=True)
         self.launch_artists = self.ax.plot([], [], "o", ms=2.5, color="#d62728", zorder=3)[0]
         self.orbit_artists: list = []
         self.canvas.mpl_connect("button_press_event", self._on_click)

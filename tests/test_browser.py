@@ -1,0 +1,187 @@
+"""End to end in a real browser: JupyterLab on localhost, Debian's headless Chromium driven by
+playwright. Open notebook 03 (quick parameters, ``interactive`` on), run all cells, then use the
+section explorer as a user would: drag the omega slider and click on the section, and check that
+the kernel redrew the plot each time (the status line counts redraws, the canvas pixels change).
+
+Chromium comes from Debian (``make browser`` installs it; ``PULLIN_CHROMIUM`` names another
+binary); playwright downloads no browser. Screenshots go to $PULLIN_SCREENSHOTS if set."""
+
+import json
+import os
+import re
+import secrets
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+from playwright.sync_api import expect, sync_playwright
+
+from pullin.pipeline import ROOT, prepare
+
+CHROMIUM = os.environ.get("PULLIN_CHROMIUM", "/usr/bin/chromium")
+# without the background-networking flags Chromium calls out to Google's hosts, refused here
+CHROMIUM_FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+NOTEBOOK = ROOT / "notebooks" / "03_pss.py"
+RUN_TIMEOUT_MS = 300_000  # kernel start, the quick notebook and numba's first load
+REDRAW_TIMEOUT_MS = 60_000
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """JupyterLab serving a prepared copy of notebook 03 from a temporary directory."""
+    if not (Path(CHROMIUM).is_file() and os.access(CHROMIUM, os.X_OK)):
+        pytest.fail(
+            f"PULLIN_CHROMIUM = {CHROMIUM} is not an executable: run `make browser` (apt-get "
+            "install chromium) or point PULLIN_CHROMIUM at a Chromium binary"
+        )
+    root = tmp_path_factory.mktemp("lab")
+    notebooks = root / "notebooks"
+    prepare(NOTEBOOK, "quick", notebooks / "03_pss.ipynb", figures=root / "figures", interactive=True)
+    settings = root / "settings" / "@jupyterlab" / "apputils-extension"
+    settings.mkdir(parents=True)
+    (settings / "notification.jupyterlab-settings").write_text(
+        json.dumps({"fetchNews": "false", "checkForUpdates": False})
+    )
+    port, token = _free_port(), secrets.token_hex(16)
+    env = {
+        **os.environ,
+        "JUPYTER_CONFIG_DIR": str(root / "config"),
+        "JUPYTER_RUNTIME_DIR": str(root / "runtime"),
+        "JUPYTERLAB_SETTINGS_DIR": str(root / "settings"),
+        "JUPYTERLAB_WORKSPACES_DIR": str(root / "workspaces"),
+        "PULLIN_CACHE_DIR": str(root / "cache"),
+    }
+    log = (root / "lab.log").open("w")
+    server = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "jupyterlab",
+            "--no-browser",
+            "--ServerApp.ip=127.0.0.1",
+            f"--ServerApp.port={port}",
+            f"--IdentityProvider.token={token}",
+            f"--ServerApp.root_dir={notebooks}",
+            *(["--allow-root"] if os.geteuid() == 0 else []),
+        ],
+        env=env,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+    )
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 120
+        while True:
+            try:
+                with urllib.request.urlopen(f"{url}/api/status?token={token}", timeout=2):
+                    break
+            except OSError:
+                if server.poll() is not None or time.monotonic() > deadline:
+                    log.flush()
+                    tail = (root / "lab.log").read_text()[-3000:]
+                    pytest.fail(f"JupyterLab did not start on port {port}:\n{tail}")
+                time.sleep(0.5)
+        yield {"url": url, "token": token, "root": root}
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()
+        log.close()
+
+
+def _shot(page, locator, name: str) -> bytes:
+    data = locator.screenshot()
+    target = os.environ.get("PULLIN_SCREENSHOTS")
+    if target:
+        Path(target).mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(Path(target) / f"{name}-page.png"), full_page=True)
+        (Path(target) / f"{name}-canvas.png").write_bytes(data)
+    return data
+
+
+def _redraws(status) -> int:
+    found = re.search(r"redraw #(\d+)", status.inner_text())
+    return int(found.group(1)) if found else 0
+
+
+def _wait_for_new_pixels(canvas, old: bytes, timeout_s: float = 30) -> bytes:
+    """The canvas image arrives from the kernel after the status line: poll until it differs."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        new = canvas.screenshot()
+        if new != old:
+            return new
+        time.sleep(0.3)
+    raise AssertionError("the canvas did not change")
+
+
+def test_section_explorer_in_jupyterlab(lab):
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
+        page = browser.new_page(viewport={"width": 1400, "height": 1000})
+        errors: list[str] = []
+        page.on("pageerror", lambda err: errors.append(str(err)))
+        page.goto(f"{lab['url']}/lab/tree/03_pss.ipynb?token={lab['token']}")
+        page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=RUN_TIMEOUT_MS)
+        expect(page.locator(".jp-Notebook-ExecutionIndicator[data-status='idle']")).to_have_count(
+            1, timeout=RUN_TIMEOUT_MS
+        )
+        page.locator(".lm-MenuBar-itemLabel", has_text=re.compile(r"^Run$")).click()
+        page.locator(".lm-Menu-itemLabel", has_text=re.compile(r"^Run All Cells$")).click()
+
+        status = page.locator(".pullin-status")
+        failed = page.locator(".jp-OutputArea-output[data-mime-type*='error']")
+        status.or_(failed).first.wait_for(timeout=RUN_TIMEOUT_MS)
+        assert failed.count() == 0, failed.first.inner_text()[-2000:]
+        expect(status).to_contain_text("redraw #1", timeout=REDRAW_TIMEOUT_MS)
+        canvas = page.locator(".jupyter-matplotlib-canvas-div canvas").last
+        canvas.scroll_into_view_if_needed()
+        time.sleep(1.0)
+        first = _shot(page, canvas, "1-opened")
+
+        readout = page.locator(".pullin-omega .widget-readout")
+        omega_before = float(readout.inner_text())
+        handle = page.locator(".pullin-omega .noUi-handle")
+        box = handle.bounding_box()
+        page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+        page.mouse.down()
+        page.mouse.move(box["x"] - 12, box["y"] + box["height"] / 2, steps=6)
+        page.mouse.up()
+        expect(status).to_contain_text("redraw #2", timeout=REDRAW_TIMEOUT_MS)
+        omega_after = float(readout.inner_text())
+        assert omega_after < omega_before
+        second = _wait_for_new_pixels(canvas, first)
+        _shot(page, canvas, "2-omega")
+        assert _redraws(status) == 2  # one drag, one redraw (continuous_update off, debounced)
+
+        cbox = canvas.bounding_box()
+        page.mouse.click(cbox["x"] + cbox["width"] * 0.55, cbox["y"] + cbox["height"] * 0.5)
+        expect(status).to_contain_text("orbit from (", timeout=REDRAW_TIMEOUT_MS)
+        assert _redraws(status) == 3
+        _wait_for_new_pixels(canvas, second)
+        _shot(page, canvas, "3-clicked")
+        browser.close()
+    assert not errors, errors
+    shutil.rmtree(lab["root"] / "cache", ignore_errors=True)
