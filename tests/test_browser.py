@@ -19,6 +19,8 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from playwright.sync_api import Error as PlaywrightError
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from playwright.sync_api import expect, sync_playwright
 
 from pullin.pipeline import ROOT, prepare
@@ -55,7 +57,9 @@ def lab(tmp_path_factory):
         )
     root = tmp_path_factory.mktemp("lab")
     notebooks = root / "notebooks"
-    prepare(NOTEBOOK, "quick", notebooks / "03_pss.ipynb", figures=root / "figures", interactive=True)
+    prepare(
+        NOTEBOOK, "quick", notebooks / "03_pss.ipynb", figures=root / "figures", interactive=True
+    )
     settings = root / "settings" / "@jupyterlab" / "apputils-extension"
     settings.mkdir(parents=True)
     (settings / "notification.jupyterlab-settings").write_text(
@@ -137,51 +141,75 @@ def _wait_for_new_pixels(canvas, old: bytes, timeout_s: float = 30) -> bytes:
     raise AssertionError("the canvas did not change")
 
 
+def _run_all_cells(page) -> None:
+    """Run > Run All Cells; clicked again once if no cell has started after a minute (a click
+    that lands while the kernel connection is still being set up can be dropped)."""
+    started = page.locator(".jp-InputPrompt >> visible=true", has_text=re.compile(r"\[[0-9*]+\]"))
+    for _attempt in range(2):
+        page.locator(".lm-MenuBar-itemLabel", has_text=re.compile(r"^Run$")).click()
+        page.locator(".lm-Menu-itemLabel", has_text=re.compile(r"^Run All Cells$")).click()
+        try:
+            started.first.wait_for(timeout=60_000)
+            return
+        except PlaywrightTimeout:
+            page.keyboard.press("Escape")
+    raise AssertionError("Run All Cells started no cell")
+
+
+def _use_the_section_explorer(page, lab) -> None:
+    page.goto(f"{lab['url']}/lab/tree/03_pss.ipynb?reset&token={lab['token']}")
+    page.locator(".jp-Notebook .jp-Cell >> visible=true").first.wait_for(timeout=RUN_TIMEOUT_MS)
+    expect(page.locator(".jp-Notebook-ExecutionIndicator[data-status='idle']")).to_have_count(
+        1, timeout=RUN_TIMEOUT_MS
+    )
+    _run_all_cells(page)
+    status = page.locator(".pullin-status")
+    failed = page.locator(".jp-OutputArea-output[data-mime-type*='error']")
+    status.or_(failed).first.wait_for(timeout=RUN_TIMEOUT_MS)
+    assert failed.count() == 0, failed.first.inner_text()[-2000:]
+    expect(status).to_contain_text("redraw #1", timeout=REDRAW_TIMEOUT_MS)
+    canvas = page.locator(".jupyter-matplotlib-canvas-div canvas").last
+    canvas.scroll_into_view_if_needed()
+    time.sleep(1.0)
+    first = _shot(page, canvas, "1-opened")
+
+    # drag the omega slider to the left, as a user would
+    readout = page.locator(".pullin-omega .widget-readout")
+    omega_before = float(readout.inner_text())
+    box = page.locator(".pullin-omega .noUi-handle").bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(box["x"] - 12, box["y"] + box["height"] / 2, steps=6)
+    page.mouse.up()
+    expect(status).to_contain_text("redraw #2", timeout=REDRAW_TIMEOUT_MS)
+    assert float(readout.inner_text()) < omega_before
+    second = _wait_for_new_pixels(canvas, first)
+    _shot(page, canvas, "2-omega")
+    assert _redraws(status) == 2  # one drag, one redraw (fires on release, debounced)
+
+    # click on the section: an orbit is launched from there and reported
+    cbox = canvas.bounding_box()
+    page.mouse.click(cbox["x"] + cbox["width"] * 0.55, cbox["y"] + cbox["height"] * 0.5)
+    expect(status).to_contain_text("orbit from (", timeout=REDRAW_TIMEOUT_MS)
+    assert _redraws(status) == 3
+    _wait_for_new_pixels(canvas, second)
+    _shot(page, canvas, "3-clicked")
+
+
 def test_section_explorer_in_jupyterlab(lab):
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
         errors: list[str] = []
         page.on("pageerror", lambda err: errors.append(str(err)))
-        page.goto(f"{lab['url']}/lab/tree/03_pss.ipynb?token={lab['token']}")
-        page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=RUN_TIMEOUT_MS)
-        expect(page.locator(".jp-Notebook-ExecutionIndicator[data-status='idle']")).to_have_count(
-            1, timeout=RUN_TIMEOUT_MS
-        )
-        page.locator(".lm-MenuBar-itemLabel", has_text=re.compile(r"^Run$")).click()
-        page.locator(".lm-Menu-itemLabel", has_text=re.compile(r"^Run All Cells$")).click()
-
-        status = page.locator(".pullin-status")
-        failed = page.locator(".jp-OutputArea-output[data-mime-type*='error']")
-        status.or_(failed).first.wait_for(timeout=RUN_TIMEOUT_MS)
-        assert failed.count() == 0, failed.first.inner_text()[-2000:]
-        expect(status).to_contain_text("redraw #1", timeout=REDRAW_TIMEOUT_MS)
-        canvas = page.locator(".jupyter-matplotlib-canvas-div canvas").last
-        canvas.scroll_into_view_if_needed()
-        time.sleep(1.0)
-        first = _shot(page, canvas, "1-opened")
-
-        readout = page.locator(".pullin-omega .widget-readout")
-        omega_before = float(readout.inner_text())
-        handle = page.locator(".pullin-omega .noUi-handle")
-        box = handle.bounding_box()
-        page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
-        page.mouse.down()
-        page.mouse.move(box["x"] - 12, box["y"] + box["height"] / 2, steps=6)
-        page.mouse.up()
-        expect(status).to_contain_text("redraw #2", timeout=REDRAW_TIMEOUT_MS)
-        omega_after = float(readout.inner_text())
-        assert omega_after < omega_before
-        second = _wait_for_new_pixels(canvas, first)
-        _shot(page, canvas, "2-omega")
-        assert _redraws(status) == 2  # one drag, one redraw (continuous_update off, debounced)
-
-        cbox = canvas.bounding_box()
-        page.mouse.click(cbox["x"] + cbox["width"] * 0.55, cbox["y"] + cbox["height"] * 0.5)
-        expect(status).to_contain_text("orbit from (", timeout=REDRAW_TIMEOUT_MS)
-        assert _redraws(status) == 3
-        _wait_for_new_pixels(canvas, second)
-        _shot(page, canvas, "3-clicked")
-        browser.close()
+        try:
+            _use_the_section_explorer(page, lab)
+        except (AssertionError, PlaywrightError) as err:
+            shot = lab["root"] / "failure.png"
+            page.screenshot(path=str(shot), full_page=True)
+            log = (lab["root"] / "lab.log").read_text()[-3000:]
+            raise AssertionError(f"{err}\n(screenshot: {shot}; JupyterLab log:)\n{log}") from err
+        finally:
+            browser.close()
     assert not errors, errors
     shutil.rmtree(lab["root"] / "cache", ignore_errors=True)

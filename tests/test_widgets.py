@@ -183,8 +183,8 @@ def test_bounds_explorer_reports_the_lemmas_and_the_simulation():
 
 
 def test_sliders_refuse_values_outside_their_range(paper):
-    with pytest.raises(ValueError, match=r"omega = 3.0 is out of range of its slider: 0.5 <="):
+    with pytest.raises(ValueError, match=r"omega = 3.0 is out of range of its slider: 0.8 <="):
         SectionExplorer(paper.replace(omega=3.0))
     SectionExplorer(paper.replace(omega=3.0), ranges={"omega": (1.0, 4.0, 0.01)}, seeds=2)
-    with pytest.raises(ValueError, match="lambda = 2.0 is out of range"):
+    with pytest.raises(ValueError, match=r"lambda = 2\.0 is out of range"):
         BoundsExplorer(lam=2.0)

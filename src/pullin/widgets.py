@@ -23,8 +23,8 @@ import warnings
 from collections.abc import Callable
 
 import ipywidgets as widgets
+import matplotlib as mpl
 import numpy as np
-from ipympl.backend_nbagg import Canvas, FigureManager
 from matplotlib import colormaps
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
@@ -44,6 +44,13 @@ from .orbits import (
     symmetric_orbits,
 )
 from .plotting import FATE_COLORS, STYLE, basin_colors
+
+# importing ipympl switches pyplot to its backend; the explorers make their own canvases, so
+# keep the user's (Agg in batch, inline in a notebook)
+_backend = mpl.rcParams["backend"]
+from ipympl.backend_nbagg import Canvas, FigureManager  # noqa: E402
+
+mpl.use(_backend)
 
 DEBOUNCE_SECONDS = 0.15  # quiet time after the last control change before a redraw
 MODEL_RANGES = {  # slider (min, max, step) of each model parameter
@@ -574,11 +581,11 @@ class BoundsExplorer(Explorer):
         ax.plot(a, sknw, "--", color="#555", lw=1, label=r"SKNW19 ($\delta = 0$)")
         ax.plot(a, lemma, color=FATE_COLORS[Fate.PULL_IN], label="pull-in lemma")
         ax.plot([p.alpha], [p.lam], "o", ms=8, mec="k", color=FATE_COLORS[fate], label=fate.name)
-        ax.set_ylim(0, max(1.6, 1.1 * p.lam))
+        ax.set_ylim(0, max(1.15 * lemma[0], 1.1 * p.lam, 0.5))
         ax.set_xlabel(r"$\alpha$")
         ax.set_ylabel(r"$\lambda$")
         ax.set_title(rf"$\delta$ = {delta:.2f}: thresholds in the ($\alpha$, $\lambda$) plane")
-        ax.legend(loc="upper left", fontsize=7)
+        ax.legend(loc="best", fontsize=7)
         t, x, _ = trajectory(p, x0, v0, periods, steps_per_period=self.N)
         self.motion_data = (t, x)
         ax = self.motion
