@@ -10,7 +10,6 @@ import json
 import os
 import re
 import secrets
-import shutil
 import socket
 import subprocess
 import sys
@@ -36,7 +35,7 @@ CHROMIUM_FLAGS = [
     "--disable-component-update",
     "--disable-sync",
 ]
-NOTEBOOK = ROOT / "notebooks" / "03_pss.py"
+NOTEBOOKS = ("03_pss", "04_amplitudes")  # the section explorer, the amplitude map
 RUN_TIMEOUT_MS = 300_000  # kernel start, the quick notebook and numba's first load
 REDRAW_TIMEOUT_MS = 60_000
 
@@ -49,7 +48,7 @@ def _free_port() -> int:
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
-    """JupyterLab serving a prepared copy of notebook 03 from a temporary directory."""
+    """JupyterLab serving prepared copies of notebooks 03 and 04 from a temporary directory."""
     if not (Path(CHROMIUM).is_file() and os.access(CHROMIUM, os.X_OK)):
         pytest.fail(
             f"PULLIN_CHROMIUM = {CHROMIUM} is not an executable: run `make browser` (apt-get "
@@ -57,9 +56,9 @@ def lab(tmp_path_factory):
         )
     root = tmp_path_factory.mktemp("lab")
     notebooks = root / "notebooks"
-    prepare(
-        NOTEBOOK, "quick", notebooks / "03_pss.ipynb", figures=root / "figures", interactive=True
-    )
+    for name in NOTEBOOKS:
+        source = ROOT / "notebooks" / f"{name}.py"
+        prepare(source, "quick", notebooks / f"{name}.ipynb", figures=root / name, interactive=True)
     settings = root / "settings" / "@jupyterlab" / "apputils-extension"
     settings.mkdir(parents=True)
     (settings / "notification.jupyterlab-settings").write_text(
@@ -144,21 +143,44 @@ def _wait_for_new_pixels(canvas, old: bytes, timeout_s: float = 30) -> bytes:
 def _run_all_cells(page) -> None:
     """Run > Run All Cells; clicked again once if no cell has started after a minute (a click
     that lands while the kernel connection is still being set up can be dropped)."""
-    started = page.locator(".jp-InputPrompt >> visible=true", has_text=re.compile(r"\[[0-9*]+\]"))
+    started = page.locator(".jp-InputPrompt", has_text=re.compile(r"\[[0-9*]+\]"))
     for _attempt in range(2):
         page.locator(".lm-MenuBar-itemLabel", has_text=re.compile(r"^Run$")).click()
         page.locator(".lm-Menu-itemLabel", has_text=re.compile(r"^Run All Cells$")).click()
         try:
-            started.first.wait_for(timeout=60_000)
+            started.first.wait_for(state="attached", timeout=60_000)  # may be scrolled away
             return
         except PlaywrightTimeout:
+            print("Run All Cells started no cell within a minute: clicking it again")
+            if os.environ.get("PULLIN_SCREENSHOTS"):
+                page.screenshot(path=str(Path(os.environ["PULLIN_SCREENSHOTS"]) / "retry.png"))
             page.keyboard.press("Escape")
     raise AssertionError("Run All Cells started no cell")
 
 
-def _use_the_section_explorer(page, lab) -> None:
-    page.goto(f"{lab['url']}/lab/tree/03_pss.ipynb?reset&token={lab['token']}")
+def _open_and_run(page, lab, name: str):
+    """Open the notebook, wait until its kernel has answered over the websocket (the toolbar
+    says idle earlier; execute requests sent before that can be lost), run all its cells and
+    wait for the explorer's first draw. Returns the status line, the canvas and its first
+    screenshot."""
+    answered = []
+
+    def watch(ws):
+        if "/api/kernels/" in ws.url:
+            ws.on(
+                "framereceived",
+                lambda frame: answered.append(
+                    b"kernel_info_reply" in (frame if isinstance(frame, bytes) else frame.encode())
+                ),
+            )
+
+    page.on("websocket", watch)
+    page.goto(f"{lab['url']}/lab/tree/{name}.ipynb?reset&token={lab['token']}")
     page.locator(".jp-Notebook .jp-Cell >> visible=true").first.wait_for(timeout=RUN_TIMEOUT_MS)
+    deadline = time.monotonic() + RUN_TIMEOUT_MS / 1000
+    while not any(answered):
+        assert time.monotonic() < deadline, "the kernel never answered kernel_info"
+        page.wait_for_timeout(200)  # lets playwright deliver the websocket events
     expect(page.locator(".jp-Notebook-ExecutionIndicator[data-status='idle']")).to_have_count(
         1, timeout=RUN_TIMEOUT_MS
     )
@@ -171,7 +193,11 @@ def _use_the_section_explorer(page, lab) -> None:
     canvas = page.locator(".jupyter-matplotlib-canvas-div canvas").last
     canvas.scroll_into_view_if_needed()
     time.sleep(1.0)
-    first = _shot(page, canvas, "1-opened")
+    return status, canvas, _shot(page, canvas, f"{name}-1-opened")
+
+
+def _use_the_section_explorer(page, lab) -> None:
+    status, canvas, first = _open_and_run(page, lab, "03_pss")
 
     # drag the omega slider to the left, as a user would
     readout = page.locator(".pullin-omega .widget-readout")
@@ -184,7 +210,7 @@ def _use_the_section_explorer(page, lab) -> None:
     expect(status).to_contain_text("redraw #2", timeout=REDRAW_TIMEOUT_MS)
     assert float(readout.inner_text()) < omega_before
     second = _wait_for_new_pixels(canvas, first)
-    _shot(page, canvas, "2-omega")
+    _shot(page, canvas, "03_pss-2-omega")
     assert _redraws(status) == 2  # one drag, one redraw (fires on release, debounced)
 
     # click on the section: an orbit is launched from there and reported
@@ -193,23 +219,43 @@ def _use_the_section_explorer(page, lab) -> None:
     expect(status).to_contain_text("orbit from (", timeout=REDRAW_TIMEOUT_MS)
     assert _redraws(status) == 3
     _wait_for_new_pixels(canvas, second)
-    _shot(page, canvas, "3-clicked")
+    _shot(page, canvas, "03_pss-3-clicked")
 
 
-def test_section_explorer_in_jupyterlab(lab):
+def _use_the_zoom_box(page, lab) -> None:
+    status, canvas, first = _open_and_run(page, lab, "04_amplitudes")
+    expect(status).to_contain_text("64x64", timeout=REDRAW_TIMEOUT_MS)
+    cbox = canvas.bounding_box()
+    page.mouse.move(cbox["x"] + cbox["width"] * 0.45, cbox["y"] + cbox["height"] * 0.35)
+    page.mouse.down()
+    page.mouse.move(cbox["x"] + cbox["width"] * 0.6, cbox["y"] + cbox["height"] * 0.55, steps=8)
+    page.mouse.up()
+    expect(status).to_contain_text("redraw #2", timeout=REDRAW_TIMEOUT_MS)
+    expect(status).to_contain_text("96x96")  # the box, recomputed at the zoom resolution
+    zoomed = _wait_for_new_pixels(canvas, first)
+    _shot(page, canvas, "04_amplitudes-2-zoomed")
+    page.get_by_role("button", name="full view").click()
+    expect(status).to_contain_text("redraw #3", timeout=REDRAW_TIMEOUT_MS)
+    expect(status).to_contain_text("64x64")
+    _wait_for_new_pixels(canvas, zoomed)
+
+
+@pytest.mark.parametrize(
+    "use", [_use_the_section_explorer, _use_the_zoom_box], ids=["section", "zoom-box"]
+)
+def test_explorer_in_jupyterlab(lab, use):
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
         errors: list[str] = []
         page.on("pageerror", lambda err: errors.append(str(err)))
         try:
-            _use_the_section_explorer(page, lab)
+            use(page, lab)
         except (AssertionError, PlaywrightError) as err:
-            shot = lab["root"] / "failure.png"
+            shot = lab["root"] / f"failure-{use.__name__}.png"
             page.screenshot(path=str(shot), full_page=True)
             log = (lab["root"] / "lab.log").read_text()[-3000:]
             raise AssertionError(f"{err}\n(screenshot: {shot}; JupyterLab log:)\n{log}") from err
         finally:
             browser.close()
     assert not errors, errors
-    shutil.rmtree(lab["root"] / "cache", ignore_errors=True)

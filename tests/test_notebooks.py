@@ -14,7 +14,7 @@ import yaml
 from matplotlib.image import imread
 
 from pullin.notebook import read_table
-from pullin.pipeline import ROOT, execute
+from pullin.pipeline import ROOT, execute, prepare
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
 PROFILES = ("paper", "quick")
@@ -116,3 +116,21 @@ def test_a_bad_parameter_stops_the_run_naming_key_and_file(tmp_path, edit, messa
     assert not (tmp_path / "executed" / "01_theorems.ipynb").exists()
     assert not (tmp_path / "figures").exists() or not any((tmp_path / "figures").iterdir())
     shutil.rmtree(tmp_path / "executed")
+
+
+def test_prepare_injects_overrides_and_writes_the_file_they_came_from(tmp_path):
+    """``prepare`` (the browser test's notebook): the quick parameters with ``interactive`` on,
+    injected but not run, and a parameter file that says so (the notebook checks the two)."""
+    notebook = ROOT / "notebooks" / "03_pss.py"
+    target = prepare(notebook, "quick", tmp_path / "03.ipynb", figures=tmp_path, interactive=True)
+    nb = json.loads(target.read_text())
+    assert nb["metadata"]["kernelspec"]["name"] == "pullin"
+    (cell,) = [c for c in nb["cells"] if "injected-parameters" in c["metadata"].get("tags", [])]
+    source = "".join(cell["source"])
+    assert "interactive = True" in source and str(target.with_suffix(".yaml")) in source
+    assert all(not c.get("outputs") for c in nb["cells"] if c["cell_type"] == "code")
+    written = yaml.safe_load(target.with_suffix(".yaml").read_text())
+    quick = yaml.safe_load((ROOT / "params" / "quick" / "03_pss.yaml").read_text())
+    assert written == {**quick, "interactive": True}
+    with pytest.raises(ValueError, match=r"overrides \['omega'\] are not parameters"):
+        prepare(notebook, "quick", tmp_path / "bad.ipynb", omega=1.0)

@@ -188,3 +188,26 @@ def test_sliders_refuse_values_outside_their_range(paper):
     SectionExplorer(paper.replace(omega=3.0), ranges={"omega": (1.0, 4.0, 0.01)}, seeds=2)
     with pytest.raises(ValueError, match=r"lambda = 2\.0 is out of range"):
         BoundsExplorer(lam=2.0)
+
+
+def test_section_controls_overlay_and_clear_button(paper):
+    ex = SectionExplorer(paper, seeds=6, periods=30, overlay=(1,))
+    assert set(ex.overlaid) == {1}
+    ex.controls["overlay"].value = (3, 4)
+    assert set(ex.overlaid) == {3, 4} and "3T:" in ex.status.value and "1T:" not in ex.status.value
+    labels = {a.get_text() for a in ex.orbit_artists if hasattr(a, "get_text")}
+    assert labels <= {"3T", "4T"} and "3T" in labels
+    ex.launch(0.1, 0.0)
+    assert len(ex.launch_artists.get_xdata()) == 31  # the launched orbit: 30 periods + start
+    ex.clear_button.click()
+    assert ex.launched == [] and len(ex.launch_artists.get_xdata()) == 0
+
+
+def test_map_explorer_quantity_toggle_and_bounded_caches(paper):
+    ex = MapExplorer(paper.replace(c=0.005), resolution=12, periods=200)
+    assert ex.names == () and np.isnan(ex.data).any()  # amplitude: pull-in is NaN (white)
+    ex.controls["quantity"].value = "basins"
+    assert ex.names[0] == "T" and ex.data.dtype.kind == "i"
+    for k in range(40):  # each new parameter value is cached, the oldest dropped
+        ex._attractor_cache[paper.replace(c=0.001 * (k + 1))] = []
+    assert len(ex._attractor_cache) == 32

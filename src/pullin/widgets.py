@@ -20,6 +20,7 @@ import html
 import math
 import time
 import warnings
+from collections import OrderedDict
 from collections.abc import Callable
 
 import ipywidgets as widgets
@@ -60,6 +61,21 @@ MODEL_RANGES = {  # slider (min, max, step) of each model parameter
     "Vd": (-0.6, 0.6, 0.005),
     "f": (0.0, 0.8, 0.005),
 }
+
+
+class _Recent(OrderedDict):
+    """A dict that keeps only the ``size`` most recently stored entries (per-parameter caches
+    of an explorer, which would otherwise grow with every slider value)."""
+
+    def __init__(self, size: int = 32) -> None:
+        super().__init__()
+        self.size = size
+
+    def __setitem__(self, key, value) -> None:
+        super().__setitem__(key, value)
+        self.move_to_end(key)
+        while len(self) > self.size:
+            self.popitem(last=False)
 
 
 class Debouncer:
@@ -233,7 +249,7 @@ class SectionExplorer(Explorer):
         self.max_launched = int(max_launched)
         self.launched: list[tuple[float, float]] = []
         self.launch_reports: list[str] = []
-        self._orbit_cache: dict = {}
+        self._orbit_cache = _Recent()
         controls = _model_sliders(params, ("omega", "c", "alpha", "Vd", "f"), ranges)
         controls["periods"] = _slider("periods", periods, 10, 3000, 10, integer=True)
         controls["overlay"] = widgets.SelectMultiple(
@@ -405,7 +421,7 @@ class MapExplorer(Explorer):
         self.full = (tuple(map(float, x_range)), tuple(map(float, v_range)))
         self.region = self.full
         self.zoom_resolution, self.N = int(zoom_resolution), int(steps_per_period)
-        self._attractor_cache: dict = {}
+        self._attractor_cache = _Recent()
         controls = _model_sliders(params, ("omega", "c", "alpha", "Vd", "f"), ranges)
         controls["periods"] = _slider("periods", periods, 10, 5000, 10, integer=True)
         controls["resolution"] = _slider("resolution", resolution, 8, 256, 8, integer=True)
