@@ -54,7 +54,7 @@ from ipympl.backend_nbagg import Canvas, FigureManager  # noqa: E402
 mpl.use(_backend)
 
 DEBOUNCE_SECONDS = 0.15  # quiet time after the last control change before a redraw
-MODEL_RANGES = {  # slider (min, max, step) of each model parameter
+MODEL_RANGES = {  # slider (min, max, step) of each model parameter, in display order
     "omega": (0.8, 1.8, 0.005),
     "c": (0.0, 0.02, 0.0001),
     "alpha": (0.0, 3.0, 0.05),
@@ -137,9 +137,10 @@ def _slider(name: str, value: float, low: float, high: float, step: float, integ
     return slider
 
 
-def _model_sliders(params: Params, names, ranges: dict | None) -> dict:
+def _model_sliders(params: Params, ranges: dict | None) -> dict:
+    """A slider for each model parameter of ``MODEL_RANGES`` (``ranges`` overrides spans)."""
     spans = {**MODEL_RANGES, **(ranges or {})}
-    return {n: _slider(n, getattr(params, n), *spans[n]) for n in names}
+    return {n: _slider(n, getattr(params, n), *spans[n]) for n in MODEL_RANGES}
 
 
 def _figure(figsize: tuple[float, float], ncols: int = 1):
@@ -187,6 +188,11 @@ class Explorer:
 
     def value(self, name: str):
         return self.controls[name].value
+
+    @property
+    def params(self) -> Params:
+        """The model parameters the sliders show."""
+        return Params(**{name: self.value(name) for name in MODEL_RANGES})
 
     def draw(self) -> str:
         raise NotImplementedError
@@ -250,7 +256,7 @@ class SectionExplorer(Explorer):
         self.launched: list[tuple[float, float]] = []
         self.launch_reports: list[str] = []
         self._orbit_cache = _Recent()
-        controls = _model_sliders(params, ("omega", "c", "alpha", "Vd", "f"), ranges)
+        controls = _model_sliders(params, ranges)
         controls["periods"] = _slider("periods", periods, 10, 3000, 10, integer=True)
         controls["overlay"] = widgets.SelectMultiple(
             options=list(range(1, 21)), value=tuple(overlay), description="overlay nT", rows=3
@@ -267,10 +273,6 @@ class SectionExplorer(Explorer):
         self.orbit_artists: list = []
         self.canvas.mpl_connect("button_press_event", self._on_click)
         self.refresh()
-
-    @property
-    def params(self) -> Params:
-        return Params(*(self.value(n) for n in ("alpha", "Vd", "f", "omega", "c")))
 
     def periodic_orbits(self, params: Params, n: int) -> list[PeriodicOrbit]:
         """The nT orbits near the section's x range (cached per parameters): for n = 1 from
@@ -422,7 +424,7 @@ class MapExplorer(Explorer):
         self.region = self.full
         self.zoom_resolution, self.N = int(zoom_resolution), int(steps_per_period)
         self._attractor_cache = _Recent()
-        controls = _model_sliders(params, ("omega", "c", "alpha", "Vd", "f"), ranges)
+        controls = _model_sliders(params, ranges)
         controls["periods"] = _slider("periods", periods, 10, 5000, 10, integer=True)
         controls["resolution"] = _slider("resolution", resolution, 8, 256, 8, integer=True)
         controls["quantity"] = widgets.ToggleButtons(options=self.QUANTITIES, value=quantity)
@@ -456,10 +458,6 @@ class MapExplorer(Explorer):
                 f"region x_range = {tuple(x_range)}, v_range = {tuple(v_range)} is out of range: "
                 "x_min < x_max < 1 and v_min < v_max"
             )
-
-    @property
-    def params(self) -> Params:
-        return Params(*(self.value(n) for n in ("alpha", "Vd", "f", "omega", "c")))
 
     @property
     def resolution(self) -> int:
