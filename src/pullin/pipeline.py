@@ -12,11 +12,15 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import jupytext
 import papermill
 import yaml
+
+from .notebook import PIPELINE_KEYS
 
 ROOT = Path(__file__).resolve().parents[2]
 PROFILES = ("paper", "quick")
@@ -44,6 +48,16 @@ def _parameters(notebook: Path, profile: str, params_file, figures) -> dict:
     return {**loaded, "params_file": str(params_file), "figure_dir": str(figures)}
 
 
+@contextmanager
+def _as_ipynb(notebook: Path, source: Path) -> Iterator[str]:
+    """The jupytext notebook written as the .ipynb ``source`` papermill reads, removed after."""
+    jupytext.write(jupytext.read(notebook), source)
+    try:
+        yield str(source)
+    finally:
+        source.unlink(missing_ok=True)
+
+
 def execute(
     notebook: str | os.PathLike,
     profile: str,
@@ -59,25 +73,22 @@ def execute(
     name = notebook.stem
     executed = Path(executed or ROOT / "build" / "executed" / profile).resolve()
     executed.mkdir(parents=True, exist_ok=True)
-    source = executed / f".{name}.input.ipynb"
-    jupytext.write(jupytext.read(notebook), source)
     target = executed / f"{name}.ipynb"
     partial = executed / f".{name}.running.ipynb"
     try:
-        papermill.execute_notebook(
-            str(source),
-            str(partial),
-            parameters=parameters,
-            kernel_name=KERNEL,
-            cwd=str(notebook.parent),
-            progress_bar=False,
-        )
+        with _as_ipynb(notebook, executed / f".{name}.input.ipynb") as source:
+            papermill.execute_notebook(
+                source,
+                str(partial),
+                parameters=parameters,
+                kernel_name=KERNEL,
+                cwd=str(notebook.parent),
+                progress_bar=False,
+            )
     except BaseException:
         if partial.exists():
             os.replace(partial, executed / f"{name}.failed.ipynb")
         raise
-    finally:
-        source.unlink(missing_ok=True)
     os.replace(partial, target)
     (executed / f"{name}.failed.ipynb").unlink(missing_ok=True)
     return target
@@ -96,7 +107,7 @@ def prepare(
     JupyterLab on the project's kernel. The parameters it was given go to ``target`` .yaml."""
     notebook, target = Path(notebook).resolve(), Path(target).resolve()
     parameters = _parameters(notebook, profile, None, figures)
-    loaded = yaml.safe_load(Path(parameters["params_file"]).read_text()) or {}
+    loaded = {k: v for k, v in parameters.items() if k not in PIPELINE_KEYS}
     unknown = set(overrides) - set(loaded)
     if unknown:
         raise ValueError(f"overrides {sorted(unknown)} are not parameters of {notebook.name}")
@@ -105,14 +116,10 @@ def prepare(
     params_file = target.with_suffix(".yaml")
     params_file.write_text(yaml.safe_dump({**loaded, **overrides}, sort_keys=False))
     parameters = {**parameters, **overrides, "params_file": str(params_file)}
-    source = target.with_name(f".{target.stem}.input.ipynb")
-    jupytext.write(jupytext.read(notebook), source)
-    try:
+    with _as_ipynb(notebook, target.with_name(f".{target.stem}.input.ipynb")) as source:
         papermill.execute_notebook(
-            str(source), str(target), parameters=parameters, kernel_name=KERNEL, prepare_only=True
+            source, str(target), parameters=parameters, kernel_name=KERNEL, prepare_only=True
         )
-    finally:
-        source.unlink(missing_ok=True)
     return target
 
 
