@@ -566,6 +566,9 @@ class BoundsExplorer(Explorer):
             "periods": _slider("periods", periods, 1, 500, 1, integer=True),
         }
         self.alpha_grid = np.linspace(0.0, alpha_max, 121)
+        # the delta-free parts of the thresholds, once: sqrt(A_alpha) and SKNW19's lambda
+        self._sqrt_a_alpha = np.sqrt([bounds.a_alpha(a) for a in self.alpha_grid])
+        self._sknw19 = np.sqrt([bounds.sknw19_lambda_squared(a) for a in self.alpha_grid])
         self.N = int(steps_per_period)
         self.table = widgets.HTML()
         self.table.add_class("pullin-findings")
@@ -586,13 +589,12 @@ class BoundsExplorer(Explorer):
         fate = Fate(int(scan(p, [x0], [v0], periods, steps_per_period=self.N).fate[0]))
         self.fate = fate
         a = self.alpha_grid
-        static = np.array([math.sqrt(bounds.a_alpha(x)) for x in a]) / (1 + delta)
+        static = self._sqrt_a_alpha / (1 + delta)
         lemma = np.sqrt(1 + a) / (1 - delta)
-        sknw = np.sqrt([bounds.sknw19_lambda_squared(x) for x in a])
         ax = self.plane
         ax.clear()
         ax.plot(a, static, color=FATE_COLORS[Fate.BOUNDED], label=r"Thm 3.1: $V_M^2 = A_\alpha$")
-        ax.plot(a, sknw, "--", color="#555", lw=1, label=r"SKNW19 ($\delta = 0$)")
+        ax.plot(a, self._sknw19, "--", color="#555", lw=1, label=r"SKNW19 ($\delta = 0$)")
         ax.plot(a, lemma, color=FATE_COLORS[Fate.PULL_IN], label="pull-in lemma")
         ax.plot([p.alpha], [p.lam], "o", ms=8, mec="k", color=FATE_COLORS[fate], label=fate.name)
         ax.set_ylim(0, max(1.15 * lemma[0], 1.1 * p.lam, 0.5))
