@@ -1,0 +1,220 @@
+"""Regression pins: the headline numbers of every notebook, recomputed on small cases in
+seconds and compared with committed values. A change that moves any of them by more than its
+tolerance fails here, before it reaches a figure.
+
+Each pin is recomputed at the steps per period of the paper profile of the notebook that
+publishes it (``params/paper/<notebook>.yaml``), so lowering a notebook's N is allowed exactly
+when its numbers stay inside these tolerances. Each tolerance says why it holds: it is set by
+what the published digits claim and by the discretisation error measured at N = 128 (the
+difference between N = 128 and N = 256, "d128" below), never by the code compared with itself.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from pullin import Params, find_orbit, scan
+from pullin.atlas import AtlasSpec, tile
+from pullin.basins import attractor, basins
+from pullin.bounds import a_alpha, free_period, range_bound, sknw19_lambda_squared
+from pullin.notebook import read_table
+from pullin.orbits import continue_orbit, locate_fold, symmetric_orbits
+from pullin.thresholds import pull_in_voltage
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def steps(notebook: str) -> int:
+    """The steps per period the paper profile of ``notebook`` runs at."""
+    loaded = yaml.safe_load((ROOT / "params" / "paper" / f"{notebook}.yaml").read_text())
+    return int(loaded.get("steps_per_period", 128))
+
+
+def section4(omega: float, c: float = 0.0) -> Params:
+    return Params(alpha=0.5, Vd=0.01, f=0.3, omega=omega, c=c)
+
+
+def rotation(orbit) -> float:
+    """Floquet rotation number of an elliptic orbit (or a focus), arg(mu) / 2 pi."""
+    return abs(float(np.angle(orbit.multipliers[0]))) / (2 * math.pi)
+
+
+def on_axis(orbit) -> float:
+    """x of the orbit's point on the symmetry line v = 0."""
+    return float(orbit.points[np.argmin(np.abs(orbit.points[:, 1])), 0])
+
+
+# --- sections 2-3: closed forms (tolerance: round-off) --------------------------------------
+
+
+def test_a_alpha_and_sknw19_values():
+    # A_0.5 = 1/8 exactly: the maximum of (x - x^2/2)(1 - x)^2 is at x = 1 - 1/sqrt(2)
+    assert a_alpha(0.5) == pytest.approx(0.125, rel=1e-14)
+    assert a_alpha(0.0) == pytest.approx(4 / 27, rel=1e-15)
+    assert sknw19_lambda_squared(0.5) == pytest.approx(0.10518838490681645, rel=1e-13)
+    assert sknw19_lambda_squared(0.0) == pytest.approx(1 / 8, rel=1e-15)
+
+
+def test_free_period_from_rest():
+    """Notebook 01's lemma T >= pi: the period at half the SKNW19 voltage (Gauss-Legendre
+    quadrature, converged to 1e-13; checked against DOP853 events in test_bounds)."""
+    lam = 0.5 * math.sqrt(sknw19_lambda_squared(0.5))
+    assert free_period(0.5, lam) == pytest.approx(6.571747822591331, rel=1e-11)
+
+
+def test_dynamic_pull_in_voltage_from_rest():
+    """Notebook 01's simulated pull-in voltage at delta = 0.3 (alpha 0.5, omega 1.3, 500
+    periods): the first lambda of a 200-point grid that pulls in, bisected to 1e-9. A fate
+    from rest flips at one voltage; the step error moves that voltage by ~1e-9 relative."""
+    lam = pull_in_voltage(0.5, 0.3, 1.3, periods=500, lam_max=2.0, grid=200, rtol=1e-9)
+    assert lam == pytest.approx(0.3306215798854829, rel=1e-6)
+
+
+def test_sknw19_by_bisection_on_simulations():
+    """Notebook 02: bisection on fates from rest reproduces SKNW19 at alpha = 0.5 (delta = 0)."""
+    lam = pull_in_voltage(0.5, 0.0, 1.3, periods=20, lam_max=0.6, grid=60, rtol=1e-11)
+    assert lam**2 == pytest.approx(0.10518838490681645, rel=1e-8)
+
+
+def test_printed_lemma_3_3_counterexample():
+    """Notebook 02 and the README: at alpha = 0.2 (lambda 0.2, delta 0.5, c = 0.2, omega = 0.9)
+    the computed swing of the T-periodic solution is 0.536 against the printed bound 0.0372.
+    The swing is a difference of extrema sampled at the steps (d128 = 5e-5)."""
+    p = Params.from_lambda_delta(alpha=0.2, lam=0.2, delta=0.5, omega=0.9, c=0.2)
+    orbit = find_orbit(p, 1, (0.05, 0.0), steps_per_period=steps("02_graphene_bounds"))
+    _, x, _ = orbit.path()
+    assert x.max() - x.min() == pytest.approx(0.53619, abs=5e-4)
+    printed = range_bound(0.2, p.V_min, p.V_max, p.period, p.c, printed=True)
+    assert printed == pytest.approx(0.037156193415056354, rel=1e-12)
+
+
+# --- section 4: periodic orbits (tolerances: d128 and the published digits) ----------------
+
+
+def test_central_T_orbit():
+    """The T-periodic point at omega = 1.3: d128 is 5e-11 in x; its rotation number moves by
+    2e-11. At c = 1e-3 it leaves the symmetry line by v = 2.5e-5."""
+    N = steps("04_amplitudes")
+    T0 = find_orbit(section4(1.3), 1, (0.03, 0.0), steps_per_period=N)
+    assert T0.points[0] == pytest.approx([0.03511230985, 0.0], abs=1e-8)
+    assert rotation(T0) == pytest.approx(0.2923092377, abs=1e-7)
+    T1 = find_orbit(section4(1.3, 1e-3), 1, (0.03, 0.0), steps_per_period=steps("05_basins"))
+    assert T1.points[0] == pytest.approx([0.03511232912, 2.507284814e-05], abs=1e-8)
+
+
+@pytest.mark.parametrize(
+    ("omega", "elliptic_x", "elliptic_rotation", "hyperbolic_x", "hyperbolic_mu"),
+    [
+        # d128: 2e-9 in x, 5e-6 in the rotation number (the tangent map loses order at the
+        # kink of x|x|), 3e-5 relative in the multiplier
+        (1.21, -0.3541221497, 0.2088117261, 0.4382354756, 3.121229458),
+        (1.3, -0.2312026848, 0.0816756873, 0.2982063637, 1.601877022),
+    ],
+)
+def test_3T_orbits(omega, elliptic_x, elliptic_rotation, hyperbolic_x, hyperbolic_mu):
+    orbits = symmetric_orbits(section4(omega), 3, steps_per_period=steps("03_pss"))
+    (elliptic,) = [o for o in orbits if o.stable]
+    (hyperbolic,) = [o for o in orbits if not o.stable and abs(on_axis(o) - hyperbolic_x) < 0.01]
+    assert on_axis(elliptic) == pytest.approx(elliptic_x, abs=1e-7)
+    assert rotation(elliptic) == pytest.approx(elliptic_rotation, abs=3e-5)
+    assert on_axis(hyperbolic) == pytest.approx(hyperbolic_x, abs=1e-7)
+    assert abs(hyperbolic.multipliers[0]) == pytest.approx(hyperbolic_mu, rel=1e-3)
+
+
+# the damping table of section 4 (notebook 06): the fold c* of each nT orbit, refined by Newton
+# from the committed fold point. The README publishes 4 significant digits; rtol 2e-4 keeps the
+# 4th digit. d128 is 7e-8 (3T, omega 1.21), 1.3e-5 (4T), 9e-5 (7T), 2.7e-4 (10T), 4e-7 (3T,
+# omega 1.3) relative.
+FOLDS = [
+    (1.21, 3, (-0.2875627053, 0.1819955955), 1.548047213e-02, 2e-4),
+    (1.21, 4, (-0.08083719059, 0.04679466623), 1.041907377e-04, 2e-4),
+    (1.21, 7, (-0.2118223744, 0.06429948927), 2.226939623e-05, 2e-4),
+    (1.21, 10, (-0.2464900508, 0.05935049684), 9.288942934e-06, 5e-4),
+    (1.3, 3, (-0.1847675007, 0.1214818876), 7.88964857e-03, 2e-4),
+]
+
+
+@pytest.mark.parametrize(("omega", "n", "point", "c_fold", "rtol"), FOLDS)
+def test_fold_dampings(omega, n, point, c_fold, rtol):
+    start = (point[0] * 1.001, point[1])  # Newton from near the fold, not on it
+    fold = locate_fold(
+        section4(omega), n, "c", start, c_fold * 1.01, steps_per_period=steps("06_damping_thresholds")
+    )
+    assert fold.value == pytest.approx(c_fold, rel=rtol)
+    assert fold.point == pytest.approx(point, abs=2e-4)
+
+
+def test_fold_table_is_the_committed_one():
+    """The committed table (figures/damping_thresholds.csv) holds the pinned folds."""
+    table = read_table(ROOT / "figures" / "damping_thresholds.csv")
+    for omega, n, _, c_fold, rtol in FOLDS:
+        (row,) = [
+            i
+            for i in range(len(table["omega"]))
+            if table["omega"][i] == omega and table["period"][i] == n
+        ]
+        assert table["c_fold"][row] == pytest.approx(c_fold, rel=rtol)
+
+
+def test_end_of_the_3T_orbit():
+    """Notebook 03/06: the conservative 3T orbit, continued in omega, ends at 1.37958 on the
+    central T orbit (the paper: "approximately 1.38"). The fold point is step-converged to
+    1e-6."""
+    N = steps("06_damping_thresholds")
+    start = next(o for o in symmetric_orbits(section4(1.21), 3, steps_per_period=N) if o.stable)
+    branch = continue_orbit(start, "omega", 1.45, max_step=0.05, bounds=(1.2, 1.45))
+    assert branch.folds[0].value == pytest.approx(1.3795783224, abs=1e-5)
+
+
+# --- section 4: ensembles (tolerances: labels that flip under any perturbation) -----------
+
+
+def test_bounded_fraction_on_a_small_grid():
+    """Fig. 3's question on a 40 x 40 grid at 300 periods. In the chaotic layer a label flips
+    under any perturbation (N = 128 -> 256 flips 3 of 1600 here): 5 labels of tolerance."""
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 40), np.linspace(-0.4, 0.4, 40))
+    res = scan(section4(1.3), X, V, 300, steps_per_period=steps("04_amplitudes"))
+    assert res.bounded_fraction == pytest.approx(0.72875, abs=5 / 1600)
+
+
+def test_basin_fractions_on_a_small_grid():
+    """Fig. 7's basins on a 30 x 30 grid, horizon 4000: at c = 1e-3 no label depends on the step
+    between N = 128 and 256; N = 64 moves one. Three labels of tolerance."""
+    N = steps("05_basins")
+    p = section4(1.3, 1e-3)
+    T = attractor("T", find_orbit(p, 1, (0.03, 0.0), steps_per_period=N))
+    three = attractor("3T", find_orbit(p, 3, (-0.23, 0.0), steps_per_period=N))
+    X, V = np.meshgrid(np.linspace(-0.41, 0.55, 30), np.linspace(-0.41, 0.41, 30))
+    fractions = basins(p, X, V, [T, three], 4000, steps_per_period=N).fractions()
+    assert fractions["T"] == pytest.approx(0.454444, abs=3 / 900)
+    assert fractions["3T"] == pytest.approx(0.302222, abs=3 / 900)
+    assert fractions["PULL_IN"] == pytest.approx(0.238889, abs=3 / 900)
+    assert fractions["ESCAPED"] == 0.0
+
+
+def test_atlas_tile(tmp_path):
+    """One tile of notebook 07's safety atlas, recomputed and compared with the committed
+    figures/safety_atlas.csv: the safe fraction within 6 of its 2500 labels (N 128 -> 256 moves
+    4), the integrity radius within one grid spacing (0.96 / 49)."""
+    omega, f = np.linspace(1.1, 1.45, 16)[8], np.linspace(0.05, 0.45, 16)[8]
+    spec = AtlasSpec(
+        alpha=0.5,
+        Vd=0.01,
+        c=0.0,
+        x_range=(-0.41, 0.55),
+        v_range=(-0.41, 0.41),
+        grid=50,
+        periods=500,
+        steps_per_period=steps("07_integrity"),
+    )
+    got = tile(spec, omega, f, str(tmp_path))
+    table = read_table(ROOT / "figures" / "safety_atlas.csv")
+    (row,) = np.flatnonzero(
+        np.isclose(table["omega"], omega, atol=1e-8) & np.isclose(table["f"], f, atol=1e-8)
+    )
+    assert table["safe_fraction"][row] == pytest.approx(0.832, abs=1e-12)
+    assert got["safe_fraction"] == pytest.approx(0.832, abs=6 / 2500)
+    assert got["integrity_radius"] == pytest.approx(0.4183673469, abs=0.96 / 49)
