@@ -1,5 +1,4 @@
 # notebooks/01_theorems.py, paper profile (make figures)
-interactive: false
 omega: 1.3
 delta: 0.3
 alpha: 0.5

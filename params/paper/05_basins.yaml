@@ -1,5 +1,4 @@
 # notebooks/05_basins.py, paper profile (make figures)
-interactive: false
 alpha: 0.5
 Vd: 0.01
 f: 0.3

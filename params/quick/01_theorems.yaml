@@ -1,5 +1,4 @@
 # notebooks/01_theorems.py, quick profile (tests, make figures PROFILE=quick)
-interactive: false
 omega: 1.3
 delta: 0.3
 alpha: 0.5

@@ -1,5 +1,4 @@
 # notebooks/02_graphene_bounds.py, quick profile (tests, make figures PROFILE=quick)
-interactive: false
 omega: 1.3
 alpha: 0.5
 alpha_points: 6

@@ -1,5 +1,4 @@
 # notebooks/03_pss.py, quick profile (tests, make figures PROFILE=quick)
-interactive: false
 alpha: 0.5
 Vd: 0.01
 f: 0.3

@@ -1,5 +1,4 @@
 # notebooks/07_integrity.py, quick profile (tests, make figures PROFILE=quick)
-interactive: false
 alpha: 0.5
 Vd: 0.01
 x_range: [-0.41, 0.55]

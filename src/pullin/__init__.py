@@ -1,38 +1,152 @@
 """pullin: periodic orbits, pull-in and basins of a forced graphene MEMS actuator.
 
 A reproduction of Kadyrov, Kashkynbayev, Skrzypacz, Kaloudis and Bountis, "Periodic solutions
-and the avoidance of pull-in instability in non-autonomous micro-electro-mechanical systems".
+and the avoidance of pull-in instability in non-autonomous micro-electro-mechanical systems":
+
+    x'' + c x' + x - alpha x|x| = (Vd + f cos(omega t))^2 / (1 - x)^2.
+
+The model
+=========
+Params               the dimensionless model (eq. 4.1; ``from_lambda_delta`` for eq. 1.2)
+DimensionalParams    the dimensional model (eq. 3.1) and section 3.1's substitution
+GeneralModel         Theorem 2.1's setting: any h(x) and periodic V(t), for SciPy checks
+
+Fates
+=====
+Fate                 BOUNDED, PULL_IN or ESCAPED
+FateRule, fate_rule  the proved labelling rule of a parameter set
+
+Integration (``pullin.integrate``)
+==================================
+scan                 fates, exit periods, amplitudes and last states of arrays of starts
+ScanResult           what ``scan`` returns
+stroboscopic_map     P^n on arrays (a ``ScanResult``)
+section_orbits       orbits of P for section plots (a list of ``Orbit``)
+map_jacobian         P^n and DP^n at one point (a ``MapJacobian``)
+trajectory           the states at every step of one trajectory (a ``Trajectory``)
+run_ensemble         the driver behind them, with a per-chunk hook (``EnsembleState``)
+
+Periodic orbits (``pullin.orbits``)
+===================================
+find_orbit           an nT orbit by multiple-shooting Newton (a ``PeriodicOrbit``)
+central_orbit        the central T orbit, continued from the averaged equilibrium near rest
+symmetric_orbits     every symmetric nT orbit of the c = 0 map
+continue_orbit       a branch in c or omega, through folds (a ``Branch``)
+critical_damping     the fold c* of an nT orbit (a ``Fold``)
+fold_curve           a fold followed in omega
+damping_threshold    a row of section 4's table of c* (fold, procedure, confirmation)
+OrbitNotFound        raised when an orbit asked for cannot be found
+
+Basins and integrity
+====================
+AttractorMapper      the basin mapper: attractors, labels, discovery (a ``BasinResult``)
+attractor            capture ellipses around a stable orbit (an ``Attractor``)
+gim, integrity_factor, lim   dynamical integrity of a safe set (``pullin.integrity``)
+safety_atlas         the (omega, f) atlas as dask tasks (``pullin.atlas``)
+
+Sections 2-3 (``pullin.bounds``, ``pullin.pull_in``)
+====================================================
+theorem_2_1, a_alpha, sknw19_lambda_squared, free_period, upper_amplitude_bound,
+range_bound, pull_in_sufficient_lambda, findings; pull_in_voltage, fates_from_rest
+
+The paper's tooling (notebook helpers, pipeline, plotting, benchmarks) is in ``pullin.paper``
+(extra ``[paper]``), the JupyterLab explorers in ``pullin.widgets`` (extra ``[lab]``).
 """
 
+from .atlas import AtlasSpec, safety_atlas
+from .basins import Attractor, AttractorMapper, BasinResult, attractor
+from .bounds import (
+    a_alpha,
+    findings,
+    free_period,
+    pull_in_sufficient_lambda,
+    range_bound,
+    sknw19_lambda_squared,
+    theorem_2_1,
+    upper_amplitude_bound,
+)
+from .fates import Fate, FateRule, fate_rule
 from .integrate import (
-    Fate,
+    EnsembleState,
+    MapJacobian,
     Orbit,
     ScanResult,
+    Trajectory,
     map_jacobian,
+    run_ensemble,
     scan,
     section_orbits,
     stroboscopic_map,
     trajectory,
 )
-from .model import DimensionalParams, GeneralModel, Params, fate_thresholds
-from .orbits import OrbitNotFound, PeriodicOrbit, critical_damping, find_orbit
+from .integrity import gim, integrity_factor, lim
+from .model import DimensionalParams, GeneralModel, Params
+from .orbits import (
+    Branch,
+    DampingThreshold,
+    Fold,
+    OrbitKind,
+    OrbitNotFound,
+    PeriodicOrbit,
+    central_orbit,
+    continue_orbit,
+    critical_damping,
+    damping_threshold,
+    find_orbit,
+    fold_curve,
+    symmetric_orbits,
+)
+from .pull_in import fates_from_rest, pull_in_voltage
 
 __all__ = [
+    "AtlasSpec",
+    "Attractor",
+    "AttractorMapper",
+    "BasinResult",
+    "Branch",
+    "DampingThreshold",
     "DimensionalParams",
+    "EnsembleState",
     "Fate",
+    "FateRule",
+    "Fold",
     "GeneralModel",
+    "MapJacobian",
     "Orbit",
+    "OrbitKind",
     "OrbitNotFound",
     "Params",
     "PeriodicOrbit",
     "ScanResult",
+    "Trajectory",
+    "a_alpha",
+    "attractor",
+    "central_orbit",
+    "continue_orbit",
     "critical_damping",
-    "fate_thresholds",
+    "damping_threshold",
+    "fate_rule",
+    "fates_from_rest",
     "find_orbit",
+    "findings",
+    "fold_curve",
+    "free_period",
+    "gim",
+    "integrity_factor",
+    "lim",
     "map_jacobian",
+    "pull_in_sufficient_lambda",
+    "pull_in_voltage",
+    "range_bound",
+    "run_ensemble",
+    "safety_atlas",
     "scan",
     "section_orbits",
+    "sknw19_lambda_squared",
     "stroboscopic_map",
+    "symmetric_orbits",
+    "theorem_2_1",
     "trajectory",
+    "upper_amplitude_bound",
 ]
-__version__ = "0.1.0"
+__version__ = "0.2.0"

@@ -13,8 +13,10 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from ._extras import require
 from .cache import cache_path, cached
-from .integrate import Fate, scan
+from .fates import Fate
+from .integrate.ensemble import scan
 from .integrity import gim, integrity_factor
 from .model import Params
 
@@ -60,7 +62,7 @@ def tile(
             "escaped_fraction": res.fraction(Fate.ESCAPED),
         }
 
-    stored = cached("atlas", _inputs(spec, omega, f), compute, directory=cache_dir)
+    stored = cached("atlas", _inputs(spec, omega, f), compute, code=__name__, directory=cache_dir)
     return {k: float(v) for k, v in stored.items()}
 
 
@@ -70,7 +72,7 @@ def missing_tiles(spec: AtlasSpec, omegas, fs, cache_dir: str) -> list[tuple[flo
         (w, f)
         for w in omegas
         for f in fs
-        if not cache_path("atlas", _inputs(spec, w, f), cache_dir).is_file()
+        if not cache_path("atlas", _inputs(spec, w, f), cache_dir, __name__).is_file()
     ]
 
 
@@ -88,7 +90,8 @@ def safety_atlas(
     dask tasks: on the scheduler at ``scheduler_address``, or on a LocalCluster of
     ``n_workers`` single-threaded worker processes started (and closed) here. Each task's
     scan uses numba's threads (``threads_per_task``, default all cores of its machine)."""
-    from dask.distributed import Client, LocalCluster
+    (distributed,) = require("paper", "dask.distributed")
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
 
     omegas, fs = np.asarray(omegas, dtype=float), np.asarray(fs, dtype=float)
     cache_dir = str(Path(cache_dir).resolve())

@@ -1,46 +1,58 @@
 """Basins of attraction (section 4, Fig. 7): for every initial condition, the attractor it
 settles on, or PULL_IN, ESCAPED or UNSETTLED, each told apart.
 
-Attractors are stable periodic orbits of P (``orbits.find_orbit``). Around each point z_k of a
-stable nT orbit a *capture ellipse* E_k = {z : |B_k^-1 (z - z_k)| <= r} is built in the
-coordinates B_k in which DP^n(z_k) is a scaled rotation (focus) or diagonal (node), so that the
-linear part contracts by |mu| < 1 in that norm; r is the largest radius (halving from
-``CAPTURE_START``) for which P^n maps sampled points of the ellipse, on its boundary and inside,
-into the ellipse shrunk by (1 + |mu|)/2. A trajectory that enters E_k at a section time stays in
-it under P^n and converges to the orbit: its fate is then known and it stops (Attractors.jl's
-early termination). Trajectories still undecided at the horizon are UNSETTLED; the fallback
-``discover`` looks for an unknown attractor among them by the recurrence of their section
-points and adds it."""
+``AttractorMapper`` is the one basin mapper (after Attractors.jl's ``AttractorMapper``): built
+once for a parameter set and a horizon, it finds the attractors (the central T orbit and the
+stable orbits that continue the c = 0 elliptic orbits of the requested periods), labels any
+grid of starts with early termination, discovers unknown attractors among the starts still
+unsettled at the horizon (recurrence of their section points, polished by Newton) and labels
+those starts again with every attractor known.
+
+Around each point z_k of a stable nT orbit a *capture ellipse* E_k = {z : |B_k^-1 (z - z_k)| <=
+r} is built in the coordinates B_k in which DP^n(z_k) is a scaled rotation (focus) or diagonal
+(node), so that the linear part contracts by |mu| < 1 in that norm; r is the largest radius
+(halving from ``CAPTURE_START``) for which P^n maps sampled points of the ellipse, on its
+boundary and inside, into the ellipse shrunk by (1 + |mu|)/2. A trajectory that enters E_k at a
+section time stays in it under P^n and converges to the orbit: its fate is then known and it
+stops. The check is sampled, not interval arithmetic (tests/test_basins.py maps other random
+points of each ellipse).
+"""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import string
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from .integrate import (
-    DEFAULT_STEPS_PER_PERIOD,
-    Fate,
-    _check_int,
-    _run,
-    map_jacobian,
-    section_orbits,
-    stroboscopic_map,
-)
+from .fates import Fate
+from .integrate.ensemble import EnsembleState, run_ensemble, scan, section_orbits
+from .integrate.flow import map_jacobian
+from .integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int
 from .model import Params
-from .orbits import OrbitNotFound, PeriodicOrbit, find_orbit, recurrence_period
+from .orbits.continuation import follow
+from .orbits.shooting import (
+    OrbitNotFound,
+    PeriodicOrbit,
+    central_orbit,
+    find_orbit,
+    recurrence_period,
+    same_orbit,
+)
+from .orbits.symmetric import symmetric_orbits
 
 CAPTURE_START = 0.05  # first capture radius tried (in the ellipse's own coordinates)
 CHECK_EVERY = 5  # periods between capture checks
-UNSETTLED = -1  # label of a trajectory still undecided at the horizon
-FIRST_ATTRACTOR = 3  # labels 0 .. are attractors; pull-in and escape keep their Fate codes
+FIRST_ATTRACTOR = 3  # hook codes 3 .. mark attractors; pull-in and escape keep their Fate codes
+OUTCOMES = ("PULL_IN", "ESCAPED", "UNSETTLED")  # the labels after the attractors'
 
 
 @dataclass(frozen=True)
 class Attractor:
     """A stable nT orbit with a capture ellipse around each of its points: ``centres`` (n, 2),
-    ``inverse`` (n, 2, 2) maps z - centre to the ellipse's coordinates, ``radius`` r."""
+    ``inverse`` (n, 2, 2) maps z - centre to the ellipse's coordinates, ``radius`` r,
+    ``contraction`` the factor by which P^n shrinks the ellipse."""
 
     name: str
     orbit: PeriodicOrbit
@@ -63,15 +75,14 @@ def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attracto
     no radius down to 1e-7 passes the contraction check)."""
     if not orbit.stable or orbit.params.c <= 0:
         raise ValueError(f"{name}: a capture region needs an attracting orbit (c > 0, |mu| < 1)")
-    n, params, N = orbit.period, orbit.params, orbit.steps_per_period
+    n, params, N, scheme = orbit.period, orbit.params, orbit.steps_per_period, orbit.scheme
     mu_abs = float(np.abs(orbit.multipliers).max())
     q = 0.5 * (1.0 + mu_abs)
-    # DP^n at every point of the orbit: cyclic shifts of the same product
     centres = orbit.points.copy()
     bases = []
     for k in range(n):
-        _, jac = map_jacobian(params, centres[k][0], centres[k][1], n, steps_per_period=N)
-        bases.append(_adapted_basis(jac))
+        m = map_jacobian(params, centres[k][0], centres[k][1], n, steps_per_period=N, scheme=scheme)
+        bases.append(_adapted_basis(m.jacobian))
     inverse = np.array([np.linalg.inv(b) for b in bases])
     angles = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
     unit = np.column_stack([np.cos(angles), np.sin(angles)])
@@ -82,11 +93,11 @@ def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attracto
             for scale in (1.0, 0.5, 0.1):
                 w = r * scale * unit
                 z = centres[k] + w @ bases[k].T
-                xs, vs, fate = stroboscopic_map(params, z[:, 0], z[:, 1], n, steps_per_period=N)
-                if np.any(fate != Fate.BOUNDED):
+                img = scan(params, z[:, 0], z[:, 1], n, steps_per_period=N, scheme=scheme)
+                if np.any(img.fate != Fate.BOUNDED):
                     ok = False
                     break
-                image = (np.column_stack([xs, vs]) - centres[k]) @ inverse[k].T
+                image = (np.column_stack([img.x, img.v]) - centres[k]) @ inverse[k].T
                 if np.any(np.hypot(*image.T) > q * r * scale):
                     ok = False
                     break
@@ -100,46 +111,53 @@ def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attracto
 
 @dataclass(frozen=True)
 class BasinResult:
-    """Per initial condition: ``label`` (index into ``names``: an attractor, 'PULL_IN',
-    'ESCAPED' or 'UNSETTLED'), ``settle_period`` (when the fate became certain, -1 if never),
-    and the final section state. ``fractions()`` gives each label's share."""
+    """Per initial condition (arrays shaped like x0): ``label``, an index into ``names`` (the
+    attractors', then 'PULL_IN', 'ESCAPED', 'UNSETTLED'); ``settle_period``, when the fate
+    became certain (-1 if never); the final section state ``x``, ``v``. ``centres`` and
+    ``centre_names`` are the attractors' points. ``work_periods`` counts the trajectory-periods
+    integrated."""
 
-    names: tuple
+    names: tuple[str, ...]
     label: np.ndarray
     settle_period: np.ndarray
     x: np.ndarray
     v: np.ndarray
     periods: int
     work_periods: int
+    steps_per_period: int
+    scheme: str
+    centres: np.ndarray
+    centre_names: tuple[str, ...]
+
+    def mask(self, name: str) -> np.ndarray:
+        """The starts labelled ``name`` (False everywhere if it is not a label here)."""
+        if name not in self.names:
+            return np.zeros(self.label.shape, dtype=bool)
+        return self.label == self.names.index(name)
 
     def fractions(self, mask: np.ndarray | None = None) -> dict[str, float]:
+        """Each label's share (of the starts in ``mask``, default all)."""
         lab = self.label if mask is None else self.label[mask]
         return {name: float(np.mean(lab == i)) for i, name in enumerate(self.names)}
 
+    @property
+    def attractor_names(self) -> tuple[str, ...]:
+        return self.names[: -len(OUTCOMES)]
 
-def basins(
-    params: Params,
-    x0,
-    v0,
-    attractors: list[Attractor],
-    periods: int,
-    *,
-    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
-    early: bool = True,
-    progress: bool | None = None,
-) -> BasinResult:
-    """Label every initial condition by its fate within ``periods``. With ``early`` (default)
-    a trajectory stops as soon as it pulls in, escapes or enters a capture ellipse; without,
-    every bounded trajectory runs the whole horizon and is labelled by the ellipse it is in at
-    the end (the reference the benchmark compares against)."""
-    periods = _check_int("periods", periods, 1)
-    for a in attractors:
-        if a.orbit.params != params:
-            raise ValueError(f"attractor {a.name} belongs to other parameters")
+    @property
+    def mean_settle_period(self) -> float:
+        """Mean periods until the fate was certain, over the starts captured by an attractor."""
+        captured = self.label < len(self.attractor_names)
+        return float(self.settle_period[captured].mean()) if captured.any() else math.nan
+
+
+def _label(params, x0, v0, attractors, periods, N, scheme, early, progress) -> BasinResult:
+    """One labelling pass (no discovery)."""
     settle = None
 
-    def capture(done, x, v, fate):
+    def capture(state: EnsembleState) -> None:
         nonlocal settle
+        x, v, fate = state.x, state.v, state.fate
         if settle is None:
             settle = np.where(fate != 0, 0, -1).astype(np.int64)
         alive = np.flatnonzero(fate == 0)
@@ -153,48 +171,214 @@ def basins(
                 inside |= np.hypot(w[:, 0], w[:, 1]) <= a.radius
             hit = alive[inside]
             fate[hit] = FIRST_ATTRACTOR + j
-            settle[hit] = done
+            settle[hit] = state.done
             alive = alive[~inside]
 
-    res, _, _, work = _run(
+    res, _ = run_ensemble(
         params,
         x0,
         v0,
         periods,
-        steps_per_period,
-        "bm4",
-        None,
-        None,
-        progress,
-        False,
+        steps_per_period=N,
+        scheme=scheme,
+        progress=progress,
         chunk=CHECK_EVERY if early else periods,
-        after_chunk=capture if early else None,
+        hook=capture if early else None,
         desc="basins",
     )
     shape = res.fate.shape
-    fate = res.fate.ravel()
-    x, v = res.x.ravel(), res.v.ravel()
+    fate, x, v = res.fate.ravel(), res.x.ravel(), res.v.ravel()
     if not early:
-        capture(periods, x, v, fate)
+        capture(EnsembleState(periods, x, v, fate))
     died = (fate == Fate.PULL_IN) | (fate == Fate.ESCAPED)
     settle[died] = res.exit_period.ravel()[died]
-    m = fate.size
-    label = np.full(m, -1, dtype=np.int64)
-    names = [a.name for a in attractors] + ["PULL_IN", "ESCAPED", "UNSETTLED"]
-    for j in range(len(attractors)):
+    k = len(attractors)
+    label = np.full(fate.size, -1, dtype=np.int64)
+    for j in range(k):
         label[fate == FIRST_ATTRACTOR + j] = j
-    label[fate == Fate.PULL_IN] = len(attractors)
-    label[fate == Fate.ESCAPED] = len(attractors) + 1
-    label[fate == 0] = len(attractors) + 2
+    label[fate == Fate.PULL_IN] = k
+    label[fate == Fate.ESCAPED] = k + 1
+    label[fate == 0] = k + 2
+    centres = np.concatenate([a.centres for a in attractors]) if attractors else np.empty((0, 2))
     return BasinResult(
-        tuple(names),
+        (*(a.name for a in attractors), *OUTCOMES),
         label.reshape(shape),
         settle.reshape(shape),
         x.reshape(shape),
         v.reshape(shape),
         periods,
-        work,
+        res.work_periods,
+        N,
+        scheme,
+        centres,
+        tuple(a.name for a in attractors for _ in a.centres),
     )
+
+
+@dataclass
+class AttractorMapper:
+    """The basin mapper of one parameter set (Attractors.jl's ``AttractorMapper``).
+
+    Parameters
+    ----------
+    params : Params
+        c > 0 for attractors to exist (at c = 0 every bounded start stays UNSETTLED).
+    periods : int
+        The horizon of every labelling.
+    attractors : list of Attractor, optional
+        Known attractors; default: found (``find_attractors``) from the central T orbit and the
+        c = 0 elliptic orbits of ``seed_periods`` crossing v = 0 in ``seed_range``.
+    seed_periods : tuple of int
+        Periods n > 1 whose symmetric c = 0 elliptic orbits are followed to ``params.c``.
+    discover : int
+        Unsettled starts examined for unknown attractors after each labelling (0: none).
+    max_period : int
+        Largest period a discovered attractor may have.
+    steps_per_period, scheme
+        The discretisation; attractors must have been found with the same.
+    early : bool
+        Stop a start as soon as its fate is certain (default), or integrate every bounded start
+        to the horizon (the reference of the benchmark).
+    """
+
+    params: Params
+    periods: int
+    attractors: list[Attractor] | None = None
+    seed_periods: tuple[int, ...] = (3,)
+    seed_range: tuple[float, float] = (-0.45, 0.6)
+    discover: int = 20
+    max_period: int = 20
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD
+    scheme: str = DEFAULT_SCHEME
+    early: bool = True
+    discovered: list[Attractor] = field(default_factory=list, init=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.params, Params):
+            raise TypeError(f"params must be a pullin.Params, got {type(self.params).__name__}")
+        self.periods = check_int("periods", self.periods, 1)
+        self.discover = check_int("discover", self.discover, 0)
+        if self.attractors is None:
+            self.attractors = find_attractors(
+                self.params,
+                self.seed_periods,
+                self.seed_range,
+                steps_per_period=self.steps_per_period,
+                scheme=self.scheme,
+            )
+        for a in self.attractors:
+            self._check(a)
+
+    def _check(self, a: Attractor) -> None:
+        if a.orbit.params != self.params:
+            raise ValueError(f"attractor {a.name} belongs to other parameters: {a.orbit.params}")
+        got = (a.orbit.steps_per_period, a.orbit.scheme)
+        if got != (self.steps_per_period, self.scheme):
+            raise ValueError(
+                f"attractor {a.name} was found with steps_per_period = {got[0]}, scheme = "
+                f"{got[1]!r}; the mapper integrates with {self.steps_per_period}, "
+                f"{self.scheme!r}: they must match"
+            )
+
+    def basins_of_attraction(self, x0, v0, *, progress: bool | None = None) -> BasinResult:
+        """Label every start: early termination, then discovery among the unsettled starts,
+        then, if anything new was found, those starts labelled again with every attractor."""
+        N, scheme = self.steps_per_period, self.scheme
+        known = list(self.attractors)
+        res = _label(self.params, x0, v0, known, self.periods, N, scheme, self.early, progress)
+        if not self.discover or not np.any(res.mask("UNSETTLED")):
+            return res
+        found = discover(
+            self.params, res, known, max_period=self.max_period, samples=self.discover
+        )
+        if not found:
+            return res
+        self.discovered.extend(found)
+        self.attractors = known + found
+        again_at = res.mask("UNSETTLED")
+        x0b, v0b = np.broadcast_arrays(np.asarray(x0, float), np.asarray(v0, float))
+        again = _label(
+            self.params,
+            x0b[again_at],
+            v0b[again_at],
+            self.attractors,
+            self.periods,
+            N,
+            scheme,
+            self.early,
+            False,
+        )
+        names = again.names
+        old = np.array([names.index(name) for name in res.names])
+        label, settle = old[res.label], res.settle_period.copy()
+        x, v = res.x.copy(), res.v.copy()
+        label[again_at], settle[again_at] = again.label, again.settle_period
+        x[again_at], v[again_at] = again.x, again.v
+        return BasinResult(
+            names,
+            label,
+            settle,
+            x,
+            v,
+            self.periods,
+            res.work_periods + again.work_periods,
+            N,
+            scheme,
+            again.centres,
+            again.centre_names,
+        )
+
+    def basins_fractions(self, x0, v0, *, progress: bool | None = None) -> dict[str, float]:
+        """The share of each label over the starts (x0, v0)."""
+        return self.basins_of_attraction(x0, v0, progress=progress).fractions()
+
+
+def find_attractors(
+    params: Params,
+    seed_periods: tuple[int, ...] = (3,),
+    seed_range: tuple[float, float] = (-0.45, 0.6),
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+) -> list[Attractor]:
+    """The attractors a mapper starts from: the central T orbit (``central_orbit``) if it is
+    stable, named 'T', and for each n of ``seed_periods`` the stable orbits that continue the
+    elliptic symmetric nT orbits of the same model at c = 0 (crossing v = 0 in ``seed_range``),
+    named 'nT' (then 'nT-b', ...). Orbits that cannot be followed to params.c (past their
+    fold) or are not stable there are left out. Empty at c = 0."""
+    if params.c <= 0:
+        return []
+    options = dict(steps_per_period=steps_per_period, scheme=scheme)
+    found: list[Attractor] = []
+    try:
+        T = central_orbit(params, **options)
+        if T.stable:
+            found.append(attractor("T", T))
+    except (OrbitNotFound, ValueError):
+        pass
+    conservative = params.replace(c=0.0)
+    for n in seed_periods:
+        for orbit in symmetric_orbits(conservative, n, seed_range, **options):
+            if not orbit.stable:
+                continue
+            try:
+                damped = follow(orbit, "c", params.c)
+                if damped.stable and not any(same_orbit(a.orbit, damped) for a in found):
+                    found.append(attractor(_free_name(f"{n}T", found), damped))
+            except (OrbitNotFound, ValueError):
+                continue
+    return found
+
+
+def _free_name(base: str, taken: list[Attractor]) -> str:
+    """``base``, or base-b, base-c, ... if that name is taken."""
+    names = {a.name for a in taken}
+    if base not in names:
+        return base
+    for letter in string.ascii_lowercase[1:]:
+        if f"{base}-{letter}" not in names:
+            return f"{base}-{letter}"
+    raise ValueError(f"too many attractors named {base}")
 
 
 def discover(
@@ -207,22 +391,37 @@ def discover(
     look: int = 200,
     tol: float = 1e-6,
 ) -> list[Attractor]:
-    """The fallback for unknown attractors: follow up to ``samples`` UNSETTLED trajectories
-    from their final state for ``look`` periods and look for recurrence, the smallest p <=
-    max_period with |z_{k+p} - z_k| < 1e-3 at the end; polish it with ``find_orbit`` and keep it
-    if stable and new. Returns the new attractors (named '<p>T', '<p>T-b', ...)."""
-    unsettled = np.flatnonzero(result.label.ravel() == result.names.index("UNSETTLED"))
+    """The fallback for unknown attractors: follow up to ``samples`` UNSETTLED starts of
+    ``result`` from their final state for ``look`` periods and look for recurrence, the
+    smallest p <= max_period with |z_{k+p} - z_k| < 1e-3 at the end; polish it with
+    ``find_orbit`` (at the result's steps per period and scheme) and keep it if stable and new.
+    Returns the new attractors, named '<p>T', then '<p>T-b', '<p>T-c', ... for further ones of
+    the same period."""
+    N, scheme = result.steps_per_period, result.scheme
+    for a in known:
+        if (a.orbit.steps_per_period, a.orbit.scheme) != (N, scheme):
+            raise ValueError(
+                f"attractor {a.name} was found with steps_per_period = "
+                f"{a.orbit.steps_per_period}, the result with {N}: they must match"
+            )
+    unsettled = np.flatnonzero(result.mask("UNSETTLED").ravel())
     new: list[Attractor] = []
-    taken = {a.name for a in known}
     rng = np.random.default_rng(0)
     for i in rng.permutation(unsettled)[:samples]:
-        (trace,) = section_orbits(params, [result.x.flat[i]], [result.v.flat[i]], look)
+        (trace,) = section_orbits(
+            params,
+            [result.x.flat[i]],
+            [result.v.flat[i]],
+            look,
+            steps_per_period=N,
+            scheme=scheme,
+        )
         pts = trace.points
         p = recurrence_period(pts, max_period) if pts.shape[0] == look + 1 else None
         if p is None:
             continue
         try:
-            orbit = find_orbit(params, p, pts[-1], tol=1e-11)
+            orbit = find_orbit(params, p, pts[-1], tol=1e-11, steps_per_period=N, scheme=scheme)
         except OrbitNotFound:
             continue
         if not orbit.stable:
@@ -233,9 +432,5 @@ def discover(
             for a in known + new
         ):
             continue
-        name = f"{orbit.period}T"
-        while name in taken:
-            name += "'"
-        taken.add(name)
-        new.append(attractor(name, orbit))
+        new.append(attractor(_free_name(f"{orbit.period}T", known + new), orbit))
     return new

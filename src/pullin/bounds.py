@@ -80,6 +80,31 @@ def a_alpha(alpha: float) -> float:
     )
 
 
+def a_alpha_printed(alpha: float) -> float:
+    """Eq. (3.3) exactly as printed: (2a + 3 - mu)(5 - 2a + mu)(6a - 3 + mu)^2 / (4096 a^3). It
+    loses every digit as alpha -> 0 (``a_alpha`` is the same function without the
+    cancellation); alpha > 0."""
+    if not alpha > 0 or not math.isfinite(alpha):
+        raise ValueError(f"alpha = {alpha} is out of range: 0 < alpha < inf (eq. 3.3 divides by it)")
+    mu = math.sqrt(4 * alpha * alpha - 4 * alpha + 9)
+    return (
+        (2 * alpha + 3 - mu) * (5 - 2 * alpha + mu) * (6 * alpha - 3 + mu) ** 2 / (4096 * alpha**3)
+    )
+
+
+def sknw19_printed(alpha: float) -> float:
+    """SKNW19's closed form as section 3.2 prints it, (2a + 3 - m)(-4a^2 + 24a - 9 + 2am + 3m)
+    / (648 a^2) with m^2 = 4a^2 - 6a + 9; alpha > 0."""
+    if not alpha > 0 or not math.isfinite(alpha):
+        raise ValueError(f"alpha = {alpha} is out of range: 0 < alpha < inf (it divides by it)")
+    m = math.sqrt(4 * alpha * alpha - 6 * alpha + 9)
+    return (
+        (2 * alpha + 3 - m)
+        * (-4 * alpha * alpha + 24 * alpha - 9 + 2 * alpha * m + 3 * m)
+        / (648 * alpha * alpha)
+    )
+
+
 def sknw19_lambda_squared(alpha: float) -> float:
     """The constant-voltage (delta = 0), undamped bound of SKNW19 quoted in section 3.2: from
     x(0) = x'(0) = 0 the motion is periodic iff lambda^2 < this value.

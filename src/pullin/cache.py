@@ -1,32 +1,44 @@
-"""A disk cache for heavy results (paper-scale scans): arrays stored as
-``<directory>/<name>-<key>.npz`` with key = sha256 of the inputs (as JSON) and of the package's
-source code, so a change of either recomputes. Written to a temporary file and renamed, so an
-interrupted run leaves no half-written entry and a rerun is instant."""
+"""A disk cache for heavy results: stored as ``<directory>/<name>-<key>.npz``, with key = sha256
+of the inputs (as JSON, floats exact), of the source of the package modules the result depends
+on (the import closure of ``code``: an edit elsewhere, e.g. in the widgets, keeps the entry)
+and of the numpy, scipy and numba versions. Written to a temporary file and renamed, so an
+interrupted run leaves no half-written entry and a rerun is instant.
+
+``cached`` stores a dict of arrays; ``cached_result`` a result dataclass (``ScanResult``,
+``BasinResult``, ...: fields that are arrays, numbers, strings, tuples of those, or such
+dataclasses again)."""
 
 from __future__ import annotations
 
 import dataclasses
 import functools
 import hashlib
+import importlib
 import json
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
+from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
 
+from . import _deps
+
 PACKAGE = Path(__file__).resolve().parent
-DEFAULT_DIRECTORY = PACKAGE.parents[1] / "build" / "cache"
+VERSIONED = ("numpy", "scipy", "numba", "llvmlite")
 
 
-@functools.lru_cache(maxsize=1)
-def code_version() -> str:
-    """sha256 of every module of the package (any edit invalidates every entry)."""
-    digest = hashlib.sha256()
-    for path in sorted(PACKAGE.glob("*.py")):
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+@functools.lru_cache(maxsize=64)
+def _code_digest(code: tuple[str, ...]) -> str:
+    files = _deps.closure(code)
+    return _deps.digest(files, [f"{name}=={version(name)}" for name in VERSIONED])
+
+
+def code_version(code: str | Iterable[str] = "pullin") -> str:
+    """sha256 of the source files in the import closure of the module(s) ``code`` and of the
+    numerical libraries' versions."""
+    names = (code,) if isinstance(code, str) else tuple(code)
+    return _code_digest(tuple(sorted(names)))
 
 
 def _jsonable(value):
@@ -49,23 +61,42 @@ def _jsonable(value):
     raise TypeError(f"cache key: cannot encode {type(value).__name__} {value!r}")
 
 
-def cache_key(inputs: Mapping) -> str:
-    """sha256 of the inputs (JSON, floats exact via repr) and of the code version."""
+def cache_key(inputs: Mapping, code: str | Iterable[str] = "pullin") -> str:
+    """sha256 of the inputs (JSON, floats exact via repr) and of ``code_version(code)``."""
     text = json.dumps(_jsonable(inputs), sort_keys=True, allow_nan=True)
-    return hashlib.sha256((text + code_version()).encode()).hexdigest()[:24]
+    return hashlib.sha256((text + code_version(code)).encode()).hexdigest()[:24]
 
 
 def cache_directory() -> Path:
-    """``$PULLIN_CACHE_DIR`` if set, else build/cache in the project."""
-    return Path(os.environ.get("PULLIN_CACHE_DIR", DEFAULT_DIRECTORY))
+    """``$PULLIN_CACHE_DIR`` if set; else build/cache in the project when the package runs from
+    its source tree (src/pullin); else ~/.cache/pullin."""
+    if os.environ.get("PULLIN_CACHE_DIR"):
+        return Path(os.environ["PULLIN_CACHE_DIR"])
+    project = PACKAGE.parents[1]
+    if PACKAGE.parent.name == "src" and (project / "pyproject.toml").is_file():
+        return project / "build" / "cache"
+    return Path.home() / ".cache" / "pullin"
 
 
-def cache_path(name: str, inputs: Mapping, directory: str | os.PathLike | None = None) -> Path:
+def cache_path(
+    name: str,
+    inputs: Mapping,
+    directory: str | os.PathLike | None = None,
+    code: str | Iterable[str] = "pullin",
+) -> Path:
     """Where ``cached`` stores (or finds) the entry for these inputs."""
     if not name or "/" in name:
         raise ValueError(f"name = {name!r} must be a non-empty file name")
     folder = Path(directory) if directory else cache_directory()
-    return folder / f"{name}-{cache_key(inputs)}.npz"
+    return folder / f"{name}-{cache_key(inputs, code)}.npz"
+
+
+def _store(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "wb") as handle:
+        np.savez(handle, **arrays)
+    os.replace(tmp, path)
 
 
 def cached(
@@ -73,18 +104,89 @@ def cached(
     inputs: Mapping,
     compute: Callable[[], Mapping[str, np.ndarray]],
     *,
+    code: str | Iterable[str] = "pullin",
     directory: str | os.PathLike | None = None,
 ) -> dict[str, np.ndarray]:
     """``compute()`` (a dict of arrays) the first time, the stored arrays afterwards."""
-    path = cache_path(name, inputs, directory)
-    folder = path.parent
+    path = cache_path(name, inputs, directory, code)
     if path.is_file():
         with np.load(path) as stored:
             return {k: stored[k] for k in stored.files}
     result = {k: np.asarray(v) for k, v in compute().items()}
-    folder.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(tmp, "wb") as handle:
-        np.savez(handle, **result)
-    os.replace(tmp, path)
+    _store(path, result)
+    return result
+
+
+def is_cached(
+    name: str,
+    inputs: Mapping,
+    *,
+    code: str | Iterable[str] = "pullin",
+    directory: str | os.PathLike | None = None,
+) -> bool:
+    """Whether an entry for these inputs is stored (an explorer says which it shows)."""
+    return cache_path(name, inputs, directory, code).is_file()
+
+
+def _encode(value, key: str, arrays: dict):
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        cls = type(value)
+        return {
+            "__dataclass__": f"{cls.__module__}:{cls.__qualname__}",
+            "fields": {
+                f.name: _encode(getattr(value, f.name), f"{key}.{f.name}", arrays)
+                for f in dataclasses.fields(value)
+                if f.init
+            },
+        }
+    if isinstance(value, np.ndarray):
+        arrays[key] = value
+        return {"__array__": key}
+    if isinstance(value, tuple):
+        return {"__tuple__": [_encode(v, f"{key}.{i}", arrays) for i, v in enumerate(value)]}
+    if isinstance(value, list):
+        return [_encode(v, f"{key}.{i}", arrays) for i, v in enumerate(value)]
+    if isinstance(value, (np.integer, np.floating)):
+        return value.item()
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    raise TypeError(f"cached_result: cannot store {type(value).__name__} at {key}")
+
+
+def _decode(meta, arrays):
+    if isinstance(meta, dict) and "__dataclass__" in meta:
+        module, qualname = meta["__dataclass__"].split(":")
+        cls = importlib.import_module(module)
+        for part in qualname.split("."):
+            cls = getattr(cls, part)
+        return cls(**{k: _decode(v, arrays) for k, v in meta["fields"].items()})
+    if isinstance(meta, dict) and "__array__" in meta:
+        return arrays[meta["__array__"]]
+    if isinstance(meta, dict) and "__tuple__" in meta:
+        return tuple(_decode(v, arrays) for v in meta["__tuple__"])
+    if isinstance(meta, list):
+        return [_decode(v, arrays) for v in meta]
+    return meta
+
+
+def cached_result(
+    name: str,
+    inputs: Mapping,
+    compute: Callable[[], object],
+    *,
+    code: str | Iterable[str] = "pullin",
+    directory: str | os.PathLike | None = None,
+):
+    """``compute()`` (a result dataclass) the first time, the stored result afterwards,
+    rebuilt as the same dataclass with the same values."""
+    path = cache_path(name, inputs, directory, code)
+    if path.is_file():
+        with np.load(path, allow_pickle=False) as stored:
+            arrays = {k: stored[k] for k in stored.files}
+        meta = json.loads(str(arrays.pop("__meta__")))
+        return _decode(meta, arrays)
+    result = compute()
+    arrays: dict[str, np.ndarray] = {}
+    meta = _encode(result, "r", arrays)
+    _store(path, {**arrays, "__meta__": np.array(json.dumps(meta))})
     return result

@@ -17,8 +17,16 @@ factor set by the domain."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.ndimage import distance_transform_edt
+
+from .basins import AttractorMapper
+from .fates import Fate
+from .integrate.ensemble import scan
+from .model import Params
+from .orbits.shooting import OrbitNotFound, central_orbit
 
 
 def _check(mask, xs, vs) -> tuple[np.ndarray, float, float]:
@@ -87,3 +95,98 @@ def lim(mask, xs, vs, attractor, reference_radius: float | None = None) -> float
     j = int(np.argmin(np.abs(xs - x)))
     radius = float(distance_to_unsafe(mask, xs, vs)[i, j])
     return radius if reference_radius is None else radius / float(reference_radius)
+
+
+@dataclass(frozen=True)
+class ErosionProfile:
+    """Erosion profiles of the safe sets of one device over forcing (omega, f), the columns of
+    ``EROSION_COLUMNS`` per (omega, f): GIM, IF and LIM of the bounded set at c = 0 (LIM about
+    the central T orbit), and of the T and 3T basins at c = ``basin_c`` (LIM: the smallest over
+    the attractor's points inside the grid; 0 where the attractor is not found)."""
+
+    columns: dict
+    x_range: tuple[float, float]
+    v_range: tuple[float, float]
+    grid: int
+    basin_c: float
+
+
+EROSION_COLUMNS = (
+    "omega",
+    "f",
+    "gim_bounded",
+    "if_bounded",
+    "lim_bounded",
+    "gim_T",
+    "if_T",
+    "lim_T",
+    "gim_3T",
+    "if_3T",
+    "lim_3T",
+)
+
+
+def _inside(z, xs, vs) -> bool:
+    return bool(xs[0] <= z[0] <= xs[-1] and vs[0] <= z[1] <= vs[-1])
+
+
+def erosion_profile(
+    alpha: float,
+    Vd: float,
+    omegas,
+    fs,
+    *,
+    grid: int,
+    x_range: tuple[float, float],
+    v_range: tuple[float, float],
+    bounded_periods: int,
+    basin_c: float,
+    basin_periods: int,
+    steps_per_period: int = 128,
+) -> ErosionProfile:
+    """For each (omega, f): the bounded set of a ``grid``^2 grid after ``bounded_periods``
+    periods at c = 0, and the basins of the T and 3T attractors at c = ``basin_c`` (the
+    ``AttractorMapper``'s: the central T orbit and the continuation of the c = 0 elliptic 3T
+    orbit crossing v = 0 in x_range; no discovery), with their GIM, IF and LIM."""
+    xs, vs = np.linspace(*x_range, grid), np.linspace(*v_range, grid)
+    X, V = np.meshgrid(xs, vs)
+    N = steps_per_period
+    rows = []
+    for omega in omegas:
+        for f in fs:
+            p0 = Params(alpha=alpha, Vd=Vd, f=f, omega=omega)
+            safe = scan(p0, X, V, bounded_periods, steps_per_period=N).fate == Fate.BOUNDED
+            try:
+                centre = central_orbit(p0, steps_per_period=N).points[0]
+                lim0 = lim(safe, xs, vs, centre) if _inside(centre, xs, vs) else 0.0
+            except OrbitNotFound:
+                lim0 = 0.0
+            mapper = AttractorMapper(
+                p0.replace(c=basin_c),
+                basin_periods,
+                seed_periods=(3,),
+                seed_range=tuple(x_range),
+                discover=0,
+                steps_per_period=N,
+            )
+            measures = {}
+            if mapper.attractors:
+                res = mapper.basins_of_attraction(X, V)
+                for a in mapper.attractors:
+                    if a.name not in ("T", "3T"):
+                        continue
+                    mask = res.mask(a.name)
+                    inside = [z for z in a.centres if _inside(z, xs, vs)]
+                    measures[a.name] = (
+                        gim(mask, xs, vs),
+                        integrity_factor(mask, xs, vs),
+                        min((lim(mask, xs, vs, z) for z in inside), default=0.0),
+                    )
+            t = measures.get("T", (0.0, 0.0, 0.0))
+            three = measures.get("3T", (0.0, 0.0, 0.0))
+            rows.append(
+                (omega, f, gim(safe, xs, vs), integrity_factor(safe, xs, vs), lim0, *t, *three)
+            )
+    rows = np.array(rows, dtype=float)
+    columns = {k: rows[:, i] for i, k in enumerate(EROSION_COLUMNS)}
+    return ErosionProfile(columns, tuple(x_range), tuple(v_range), grid, basin_c)

@@ -1,4 +1,4 @@
-"""The model: parameters, restoring forces, voltages and the fate thresholds.
+"""The model: parameters, restoring forces and voltages (the fates are in ``pullin.fates``).
 
 The dimensionless graphene actuator of the paper (eq. 3.2 and eq. 4.1),
 
@@ -13,7 +13,6 @@ SciPy.
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, fields
@@ -22,14 +21,11 @@ import numpy as np
 from numba import njit
 from scipy.optimize import brentq
 
-# The force is evaluated at min(x, X_CLIP): identical below the clip, finite above it. Every
-# trajectory that reaches the clip has been labelled PULL_IN before (pull-in thresholds < X_CLIP).
+# The force is evaluated at min(x, X_CLIP): identical below the clip, finite above it. A state
+# past the clip has crossed the plate within a step and is labelled PULL_IN at the step's end.
 X_CLIP = 1.0 - 1e-6
 # ... and at max(x, X_FAR), so that a trajectory escaping to -inf stays finite after its label.
 X_FAR = -1e6
-# Pull-in threshold used where no provable trap exists (V(t) vanishes somewhere); see
-# fate_thresholds and tests/test_fates.py for the evidence that it is safe.
-DEFAULT_PULL_IN_X = 0.95
 
 
 def _check_finite(owner: str, name: str, value: float) -> float:
@@ -147,12 +143,14 @@ def force(x, V2, alpha, cubic):
 
 
 @njit(cache=True, inline="always")
-def force_derivative(x, V2, alpha, cubic):
-    """d/dx of ``force``: -h'(x) + 2 V^2 / (1 - x)^3 (0 outside the clip, where force is flat)."""
+def force_and_derivative(x, V2, alpha, cubic):
+    """``force`` (the same arithmetic) and its x-derivative -h'(x) + 2 V^2 / (1 - x)^3 (0
+    outside the clip, where the force is flat)."""
+    f = force(x, V2, alpha, cubic)
     if x > X_CLIP or x < X_FAR:
-        return 0.0
+        return f, 0.0
     d = 1.0 - x
-    return -(1.0 - 2.0 * alpha * abs(x) + 3.0 * cubic * x * x) + 2.0 * V2 / (d * d * d)
+    return f, -(1.0 - 2.0 * alpha * abs(x) + 3.0 * cubic * x * x) + 2.0 * V2 / (d * d * d)
 
 
 @dataclass(frozen=True)
@@ -287,45 +285,3 @@ def real_roots(g: Callable[[np.ndarray], np.ndarray], xs: np.ndarray) -> np.ndar
     for i in np.nonzero(sign[:-1] * sign[1:] < 0)[0]:
         roots.append(brentq(lambda x: float(g(np.asarray(x))), xs[i], xs[i + 1], xtol=1e-14))
     return np.unique(np.array(roots, dtype=float))
-
-
-@functools.lru_cache(maxsize=1024)
-def fate_thresholds(params: Params) -> tuple[float, float]:
-    """(pull_in_x, escape_x): a trajectory is PULL_IN once x >= pull_in_x, ESCAPED once
-    x <= escape_x with v <= 0.
-
-    Escape is proved: with g(x) = h(x)(1 - x)^2 - V_M^2 > 0 for all x <= escape_x, the set
-    {x <= escape_x, v <= 0} is forward invariant (at v = 0 the acceleration -h + V^2/(1-x)^2 is
-    negative) and x decreases without bound in it. escape_x is 1e-3 (relative) left of g's
-    leftmost root; -inf where g has no such region (alpha = 0, or a hardening cubic).
-
-    Pull-in is proved when V_m > 0: {x >= x_p, v >= 0} with x_p = x_u + (1 - x_u)/100 above
-    the largest root x_u of h(x)(1 - x)^2 = V_m^2 in [0, 1) (Theorem 2.1's upper solution) is
-    invariant and x -> 1; every periodic solution stays below x_u, so none is cut off.
-    Where V vanishes (V_m = 0, e.g. section 4's Vd = 0.01, f = 0.3) no such trap exists and the
-    threshold is DEFAULT_PULL_IN_X = 0.95, validated by continuing flagged trajectories with
-    SciPy's DOP853 (tests/test_fates.py).
-    """
-    alpha, cubic = params.alpha, params.cubic
-    vm2, vM2 = params.V_min**2, params.V_max**2
-
-    def g_escape(x):
-        return restoring_force(np.asarray(x, dtype=float), alpha, cubic) * (1 - x) ** 2 - vM2
-
-    escape_x = -math.inf
-    # g -> +inf as x -> -inf iff the leading term of h is positive there: alpha x^2 (cubic = 0)
-    if (cubic == 0 and alpha > 0) or cubic < 0:
-        roots = real_roots(g_escape, -np.geomspace(1e6, 1e-9, 20_000))
-        if roots.size:
-            escape_x = float(roots[0] - 1e-3 * abs(roots[0]))
-    pull_in_x = DEFAULT_PULL_IN_X
-    if vm2 > 0:
-
-        def g_pull(x):
-            return restoring_force(np.asarray(x, dtype=float), alpha, cubic) * (1 - x) ** 2 - vm2
-
-        roots = real_roots(g_pull, np.linspace(0.0, 1.0, 20001)[:-1])
-        x_u = float(roots[-1]) if roots.size else 0.0
-        # any threshold above x_u is a trap; 1 % of the gap keeps it below the plate
-        pull_in_x = x_u + 0.01 * (1.0 - x_u)
-    return pull_in_x, escape_x

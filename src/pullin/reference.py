@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-from .integrate import Fate
+from .fates import Fate, fate_code
 from .model import Params
 
 
@@ -105,7 +105,7 @@ def _rk4_field(t, x, v, alpha, cubic, c, vd, f, w):
 
 
 @njit(cache=True)
-def _rk4_one(x, v, periods, steps, T, alpha, cubic, c, vd, f, w, x_pull, x_esc):
+def _rk4_one(x, v, periods, steps, T, alpha, cubic, c, vd, f, w, rule):
     h = T / steps
     for k in range(periods * steps):
         t = k * h
@@ -119,24 +119,26 @@ def _rk4_one(x, v, periods, steps, T, alpha, cubic, c, vd, f, w, x_pull, x_esc):
         k4x, k4v = _rk4_field(t + h, x + h * k3x, v + h * k3v, alpha, cubic, c, vd, f, w)
         x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
         v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        if x >= x_pull:
-            return 1, k + 1
-        if x <= x_esc and v <= 0.0:
-            return 2, k + 1
+        code = fate_code(x, v, rule)
+        if code != 0.0:
+            return int(code), k + 1
     return 0, periods * steps
 
 
-@njit(cache=True)
-def rk4_fates(x0, v0, periods, steps, T, alpha, cubic, c, vd, f, w, x_pull, x_esc):
-    """The plain baseline: classical RK4, one trajectory at a time, cos() in the right-hand
-    side, stopping at the same thresholds as scan. Returns (fates, steps taken)."""
+@njit(cache=True, parallel=True)
+def rk4_fates(x0, v0, periods, steps, T, alpha, cubic, c, vd, f, w, rule):
+    """The plain baseline: classical RK4, one trajectory at a time (parallel over
+    trajectories, as the engine is), cos() in the right-hand side, stopping by the same fate
+    rule as scan (``FateRule.packed()``). Returns (fates, steps taken)."""
     n = x0.size
     fates = np.zeros(n, dtype=np.int8)
     taken = np.zeros(n, dtype=np.int64)
-    for i in range(n):
-        fates[i], taken[i] = _rk4_one(
-            x0[i], v0[i], periods, steps, T, alpha, cubic, c, vd, f, w, x_pull, x_esc
+    for i in prange(n):
+        fate, steps_taken = _rk4_one(
+            x0[i], v0[i], periods, steps, T, alpha, cubic, c, vd, f, w, rule
         )
+        fates[i] = fate
+        taken[i] = steps_taken
     return fates, taken
 
 

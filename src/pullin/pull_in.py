@@ -1,4 +1,4 @@
-"""Simulated pull-in from rest: the fate of x(0) = x'(0) = 0 under V = lambda (1 + delta cos wt)
+"""Simulated pull-in from rest (the dynamic pull-in voltage): the fate of x(0) = x'(0) = 0 under V = lambda (1 + delta cos wt)
 and the smallest voltage lambda at which it pulls in, the numbers the analytic bounds of
 sections 2-3 (SKNW19, Theorem 3.1, the pull-in lemma) are compared with."""
 
@@ -6,23 +6,40 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 import numpy as np
 
-from .integrate import DEFAULT_STEPS_PER_PERIOD, Fate, _check_int, scan
+from .fates import Fate
+from .integrate.ensemble import scan
+from .integrate.schemes import DEFAULT_STEPS_PER_PERIOD, check_int
 from .model import Params
+
+
+@dataclass(frozen=True)
+class RestFates:
+    """The fate and exit period (-1: bounded) of the trajectory from rest, x(0) = x'(0) = 0,
+    for each parameter set of ``params``, over ``periods`` periods."""
+
+    params: tuple[Params, ...]
+    periods: int
+    fate: np.ndarray
+    exit_period: np.ndarray
 
 
 def fates_from_rest(
     params: Iterable[Params], periods: int, *, steps_per_period: int = DEFAULT_STEPS_PER_PERIOD
-) -> tuple[np.ndarray, np.ndarray]:
-    """(fate, exit_period) of the trajectory from rest for each Params, over ``periods``."""
+) -> RestFates:
+    """The trajectory from rest for each Params, over ``periods`` periods (``RestFates``)."""
+    params = tuple(params)
     fates, exits = [], []
     for p in params:
         res = scan(p, 0.0, 0.0, periods, steps_per_period=steps_per_period, progress=False)
         fates.append(int(res.fate))
         exits.append(int(res.exit_period))
-    return np.array(fates, dtype=np.int8), np.array(exits, dtype=np.int64)
+    return RestFates(
+        params, periods, np.array(fates, dtype=np.int8), np.array(exits, dtype=np.int64)
+    )
 
 
 def pull_in_voltage(
@@ -44,8 +61,8 @@ def pull_in_voltage(
     it and the bounded voltage before it refines it to ``rtol``. Returns inf when no voltage
     up to lam_max pulls in. (Where pull-in is not monotone in lambda the grid spacing bounds
     what is resolved; the operational diagrams show the full fate map.)"""
-    grid = _check_int("grid", grid, 2)
-    periods = _check_int("periods", periods, 1)
+    grid = check_int("grid", grid, 2)
+    periods = check_int("periods", periods, 1)
     if not lam_max > 0 or not math.isfinite(lam_max):
         raise ValueError(f"lam_max = {lam_max} is out of range: 0 < lam_max < inf")
     if not 0 < rtol < 1e-2:

@@ -10,7 +10,7 @@ from pathlib import Path
 import matplotlib as mpl
 import matplotlib.pyplot as plt
 
-from .integrate import Fate
+from ..fates import Fate
 
 # one colour per fate, shared by every fate map (pull-in and escape are told apart)
 FATE_COLORS = {Fate.BOUNDED: "#4c72b0", Fate.PULL_IN: "#dd8452", Fate.ESCAPED: "#8c8c8c"}

@@ -15,11 +15,11 @@ import time
 import numba
 import numpy as np
 
-from .basins import attractor, basins
-from .integrate import DEFAULT_STEPS_PER_PERIOD, Fate, scan
-from .model import Params, fate_thresholds
-from .orbits import find_orbit
-from .reference import dop853_fate, rk4_fates
+from ..basins import AttractorMapper
+from ..fates import Fate, fate_rule
+from ..integrate import DEFAULT_STEPS_PER_PERIOD, scan
+from ..model import Params
+from ..reference import dop853_fate, rk4_fates
 
 FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 15.0, 1000.0, 0.005
 

@@ -1,18 +1,22 @@
 """What every notebook does at its top and bottom: check its parameters against the typed
-literals of its ``parameters`` cell and the YAML file papermill ran it from, and declare and
-write its figures and tables (atomically, with a manifest the tests read)."""
+literals of its ``parameters`` cell and the YAML file papermill ran it from, state its
+premises (a failed one stops the run with the parameter values that caused it), and declare
+and write its figures and tables: into a staging folder first, moved into place together only
+when the notebook finishes, so that a failed run leaves the previous outputs untouched."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
 import io
 import json
 import math
 import os
+import shutil
 import types
 import typing
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -21,12 +25,53 @@ import yaml
 
 from .plotting import save_figure
 
-# set by the pipeline; the rest of a notebook's parameters come from its YAML file
-PIPELINE_KEYS = ("params_file", "figure_dir")
+# set by the pipeline, never by a params file; the rest come from params/<profile>/<nb>.yaml
+PIPELINE_KEYS = ("params_file", "figure_dir", "interactive")
+# the model's parameters and the keys the section-4 notebooks share: one range for each
+COMMON_RANGES: dict[str, tuple[float, float]] = {
+    "alpha": (0.0, 50.0),
+    "Vd": (-10.0, 10.0),
+    "f": (-10.0, 10.0),
+    "omega": (0.05, 20.0),
+    "omegas": (0.05, 20.0),
+    "c": (0.0, 1.0),
+    "steps_per_period": (16, 4096),
+    "grid": (2, 4000),
+    "periods": (1, 10**7),
+    "x_range": (-10.0, 0.999),
+    "v_range": (-10.0, 10.0),
+}
+INTERVALS = ("x_range", "v_range")  # [low, high] pairs, wherever a notebook has them
 
 
 class ParameterError(ValueError):
     """A notebook parameter is unknown, of the wrong type or out of range."""
+
+
+class PremiseError(ParameterError):
+    """A notebook's premise fails at its parameters (no T orbit, every start pulls in, ...):
+    the message names the file and the parameter values."""
+
+
+def load_yaml(path: str | os.PathLike) -> dict:
+    """A params file as a dict; a syntax error is one line naming the file, line and column."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ParameterError(f"{path}: cannot be read ({err.strerror})") from None
+    try:
+        loaded = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark else str(path)
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise ParameterError(f"{where}: YAML syntax error: {problem}") from None
+    if loaded is None:
+        return {}
+    if not isinstance(loaded, dict):
+        raise ParameterError(f"{path}: must be a mapping of parameter names to values")
+    return loaded
 
 
 def _type_name(annotation) -> str:
@@ -64,43 +109,78 @@ def _coerce(key: str, value, annotation, where: str):
     raise TypeError(f"parameter {key} has an unsupported annotation {annotation!r}")
 
 
+class NotebookConfig(types.SimpleNamespace):
+    """A notebook's checked parameters (attributes), and its premises."""
+
+    def where(self) -> str:
+        return getattr(self, "params_file", "") or "the notebook's parameters cell"
+
+    def model_values(self) -> str:
+        keys = [k for k in ("alpha", "Vd", "f", "omega", "c") if hasattr(self, k)]
+        return ", ".join(f"{k} = {getattr(self, k)!r}" for k in keys) or "these parameters"
+
+    def premise(self, condition: bool, message: str) -> None:
+        """Stop the notebook with a PremiseError naming the file and the model parameters
+        unless ``condition`` holds: no figure is written from a failed premise."""
+        if not condition:
+            raise PremiseError(f"{self.where()}: at {self.model_values()}: {message}")
+
+    @contextlib.contextmanager
+    def requires(self, what: str) -> Iterator[None]:
+        """A block whose failure (an orbit not found, a bad value) is a failed premise."""
+        from ..orbits.shooting import OrbitNotFound
+
+        try:
+            yield
+        except (OrbitNotFound, ValueError) as err:
+            if isinstance(err, ParameterError):
+                raise
+            raise PremiseError(
+                f"{self.where()}: at {self.model_values()}: {what} failed: {err}"
+            ) from None
+
+
 def check_parameters(
     namespace: dict,
     ranges: Mapping[str, tuple[float, float]] | None = None,
     intervals: tuple[str, ...] = (),
-) -> types.SimpleNamespace:
+) -> NotebookConfig:
     """Validate a notebook's parameters, called in the cell after its ``parameters`` cell with
     ``globals()``: every annotated name of that cell is a parameter. The YAML file named by
-    ``params_file`` (if any) may only set those names; each value must have its annotation's
-    type (an int is accepted for a float) and lie in ``ranges[key] = (low, high)``
-    (inclusive; for a list, every item); each key of ``intervals`` must be a pair [low, high]
-    with low < high. Raises ParameterError naming the key and the file.
-    Returns the checked values as a namespace (floats coerced)."""
+    ``params_file`` (if any) may only set those names, and none of PIPELINE_KEYS; each value
+    must have its annotation's type (an int is accepted for a float) and lie in its range,
+    ``ranges[key] = (low, high)`` or else COMMON_RANGES (inclusive; for a list, every item);
+    each key of ``intervals`` (and of INTERVALS) must be a pair [low, high] with low < high.
+    Raises ParameterError naming the key and the file. Returns the checked values (floats
+    coerced) as a ``NotebookConfig``."""
     annotations = namespace.get("__annotations__", {})
-    ranges = dict(ranges or {})
+    ranges = {k: v for k, v in COMMON_RANGES.items() if k in annotations} | dict(ranges or {})
+    intervals = tuple(intervals) + tuple(k for k in INTERVALS if k in annotations)
     for key in (*ranges, *intervals):
         if key not in annotations:
             raise TypeError(f"range given for {key!r}, which is not an annotated parameter")
     params_file = namespace.get("params_file", "")
     where = params_file or "the notebook's parameters cell"
     if params_file:
-        try:
-            loaded = yaml.safe_load(Path(params_file).read_text()) or {}
-        except (OSError, yaml.YAMLError) as err:
-            raise ParameterError(f"{params_file}: cannot be read as YAML ({err})") from None
-        if not isinstance(loaded, dict):
-            raise ParameterError(f"{params_file}: must be a mapping of parameter names to values")
+        loaded = load_yaml(params_file)
+        reserved = sorted(set(loaded) & set(PIPELINE_KEYS))
+        if reserved:
+            raise ParameterError(
+                f"{params_file}: {', '.join(reserved)} is reserved: the pipeline sets it, a "
+                "params file may not"
+            )
         unknown = sorted(set(loaded) - set(annotations))
         if unknown:
             raise ParameterError(
                 f"{params_file}: unknown key(s) {', '.join(unknown)}; "
-                f"the parameters are {', '.join(sorted(annotations))}"
+                f"the parameters are {', '.join(sorted(set(annotations) - set(PIPELINE_KEYS)))}"
             )
         missing = sorted(set(annotations) - set(loaded) - set(PIPELINE_KEYS))
         if missing:
             raise ParameterError(f"{params_file}: missing key(s) {', '.join(missing)}")
         for key, value in loaded.items():
-            if namespace.get(key) != value:
+            checked_value = _coerce(key, value, annotations[key], params_file)
+            if namespace.get(key) != checked_value:
                 raise ParameterError(
                     f"{params_file}: {key} = {value!r} was not injected (the notebook "
                     f"has {namespace.get(key)!r}): run it through papermill (make figures)"
@@ -118,7 +198,7 @@ def check_parameters(
         if key in intervals and (len(value) != 2 or not value[0] < value[1]):
             raise ParameterError(f"{where}: {key} = {value!r} must be [low, high] with low < high")
         checked[key] = value
-    return types.SimpleNamespace(**checked)
+    return NotebookConfig(**checked)
 
 
 def _is_number(text: str) -> bool:
@@ -133,13 +213,17 @@ class Outputs:
     """The figures and tables a notebook declares and writes into ``figure_dir``.
 
     ``figure(fig, name)`` writes name.png and name.pdf; ``table(name, columns)`` writes
-    name.csv; ``finish()`` checks that everything declared was written and writes
-    ``<notebook>.manifest.json`` (files and their sha256), which tests/test_notebooks.py reads.
+    name.csv. Both go to a staging folder ``figure_dir/.<notebook>.staging``; ``finish()``
+    checks that everything declared was written, moves the files into ``figure_dir`` and
+    writes ``<notebook>.manifest.json`` (files and their sha256). A notebook that fails before
+    ``finish()`` changes nothing in ``figure_dir``.
     """
 
     def __init__(self, figure_dir: str, notebook: str, figures=(), tables=()):
         self.dir = Path(figure_dir)
-        self.dir.mkdir(parents=True, exist_ok=True)
+        self.staging = self.dir / f".{notebook}.staging"
+        shutil.rmtree(self.staging, ignore_errors=True)  # what a failed run left
+        self.staging.mkdir(parents=True)
         self.notebook = notebook
         self.declared = {f"{n}.{ext}" for n in figures for ext in ("png", "pdf")}
         self.declared |= {f"{n}.csv" for n in tables}
@@ -155,12 +239,12 @@ class Outputs:
     def figure(self, fig: plt.Figure, name: str) -> plt.Figure:
         for ext in ("png", "pdf"):
             self._claim(f"{name}.{ext}")
-        save_figure(fig, self.dir / name)
+        save_figure(fig, self.staging / name)
         return fig
 
     def table(self, name: str, columns: Mapping[str, typing.Sequence], fmt: str = ".10g") -> str:
-        """Write the columns (equal lengths; numbers formatted with ``fmt``, text as is) to
-        name.csv and return the CSV text."""
+        """Write the columns (equal lengths; numbers formatted with ``fmt``, text as is, nan
+        as an empty field) to name.csv and return the CSV text."""
         self._claim(f"{name}.csv")
         lengths = {len(v) for v in columns.values()}
         if len(lengths) != 1:
@@ -169,13 +253,8 @@ class Outputs:
         writer = csv.writer(buffer, lineterminator="\n")
         writer.writerow(columns)
         for row in zip(*columns.values(), strict=True):
-            writer.writerow(
-                format(float(v), fmt)
-                if isinstance(v, (float, np.floating, int, np.integer)) and not isinstance(v, bool)
-                else str(v)
-                for v in row
-            )
-        _write_atomic(self.dir / f"{name}.csv", buffer.getvalue())
+            writer.writerow(_cell(v, fmt) for v in row)
+        _write_atomic(self.staging / f"{name}.csv", buffer.getvalue())
         return buffer.getvalue()
 
     def finish(self) -> dict:
@@ -183,14 +262,25 @@ class Outputs:
         if missing:
             raise RuntimeError(f"{self.notebook}: declared but not written: {', '.join(missing)}")
         files = {
-            name: hashlib.sha256((self.dir / name).read_bytes()).hexdigest()
+            name: hashlib.sha256((self.staging / name).read_bytes()).hexdigest()
             for name in sorted(self.written)
         }
+        for name in sorted(self.written):
+            os.replace(self.staging / name, self.dir / name)
         manifest = {"notebook": self.notebook, "files": files}
         _write_atomic(
             self.dir / f"{self.notebook}.manifest.json", json.dumps(manifest, indent=1) + "\n"
         )
+        shutil.rmtree(self.staging, ignore_errors=True)
         return manifest
+
+
+def _cell(v, fmt: str) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, (float, np.floating, int, np.integer)) and not isinstance(v, bool):
+        return "" if isinstance(v, (float, np.floating)) and math.isnan(v) else format(float(v), fmt)
+    return str(v)
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -200,13 +290,16 @@ def _write_atomic(path: Path, text: str) -> None:
 
 
 def read_table(path: str | os.PathLike) -> dict[str, np.ndarray | list[str]]:
-    """A CSV written by ``Outputs.table``: numeric columns as float arrays, others as lists."""
+    """A CSV written by ``Outputs.table``: numeric columns as float arrays (empty fields as
+    nan), others as lists."""
     with open(path, newline="") as handle:
         rows = list(csv.reader(handle))
     header, body = rows[0], rows[1:]
     columns = {}
     for i, name in enumerate(header):
         values = [row[i] for row in body]
-        numeric = all(_is_number(v) for v in values)
-        columns[name] = np.array([float(v) for v in values]) if numeric else values
+        numeric = all(_is_number(v) or v == "" for v in values) and any(v != "" for v in values)
+        columns[name] = (
+            np.array([float(v) if v != "" else math.nan for v in values]) if numeric else values
+        )
     return columns

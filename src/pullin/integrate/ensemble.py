@@ -1,0 +1,317 @@
+"""Ensembles of trajectories: ``scan`` (the fate, exit period, amplitude and last section state
+of every initial condition), ``section_orbits`` (orbits of the stroboscopic map P for section
+plots) and the driver behind both, ``run_ensemble``, with its per-chunk hook (the basin mapper
+ends captured trajectories through it)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from ..fates import Fate, FateRule, fate_rule, initial_fates
+from ..model import Params
+from .kernels import TILE, ensemble_kernel
+from .schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int, tables
+
+# work (trajectory-steps) above which scan shows a progress bar by default
+PROGRESS_WORK = 2e9
+# wall time aimed at per kernel call: Ctrl-C (and the progress bar) land between calls
+CALL_SECONDS = 0.25
+FIRST_HOOK_CODE = 3  # fate codes a hook may set to end trajectories (below: Fate)
+
+
+@dataclass(frozen=True)
+class ScanResult:
+    """Per initial condition (arrays shaped like x0):
+
+    fate: ``Fate`` codes (int8). exit_period: the period n >= 1 in which the fate was decided
+    (0: decided at t = 0; -1: BOUNDED). amplitude: max |x(t)| over the step times up to then,
+    x clipped at the plate (x = 1): a PULL_IN trajectory reaches the plate, so its amplitude is
+    max(1, its largest swing to negative x); an ESCAPED one has the |x| at which its escape was
+    proved (it grows without bound after). x, v: the last section state, at t = periods T for
+    BOUNDED, else at (exit_period - 1) T. ``rule`` is the fate rule used; ``work_periods`` the
+    trajectory-periods integrated.
+    """
+
+    params: Params
+    periods: int
+    steps_per_period: int
+    scheme: str
+    rule: FateRule
+    fate: np.ndarray
+    exit_period: np.ndarray
+    amplitude: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    work_periods: int
+
+    def fraction(self, fate: Fate) -> float:
+        """Fraction of the initial conditions with this fate."""
+        return float(np.mean(self.fate == fate))
+
+    @property
+    def bounded_fraction(self) -> float:
+        return self.fraction(Fate.BOUNDED)
+
+    def bounded_at(self, horizon: int) -> np.ndarray:
+        """Which starts were still bounded after ``horizon`` periods (<= periods): the fates
+        of the shorter scan, read off this one's exit periods."""
+        horizon = check_int("horizon", horizon, 0)
+        if horizon > self.periods:
+            raise ValueError(f"horizon = {horizon} is out of range: at most {self.periods}")
+        return (self.exit_period == -1) | (self.exit_period > horizon)
+
+    @property
+    def pull_in_x(self) -> float:
+        return self.rule.pull_in_x
+
+    @property
+    def escape_x(self) -> float:
+        return self.rule.escape_x
+
+
+@dataclass
+class EnsembleState:
+    """What a per-chunk hook of ``run_ensemble`` sees: after ``done`` periods, the section
+    states ``x``, ``v`` and the ``fate`` codes of every trajectory (flat arrays, live views). A
+    hook ends trajectories by setting their fate to a code >= FIRST_HOOK_CODE; they are then
+    integrated no further and come back with that code."""
+
+    done: int
+    x: np.ndarray
+    v: np.ndarray
+    fate: np.ndarray
+
+
+ChunkHook = Callable[[EnsembleState], None]
+
+
+def initial_conditions(x0, v0) -> tuple[np.ndarray, np.ndarray]:
+    """(x0, v0) broadcast to float arrays of one shape, checked: finite, x0 < 1, not empty."""
+    try:
+        x0, v0 = np.broadcast_arrays(np.asarray(x0, dtype=float), np.asarray(v0, dtype=float))
+    except ValueError as err:
+        raise ValueError(f"x0 and v0 must have broadcastable shapes: {err}") from None
+    if x0.size == 0:
+        raise ValueError("x0 and v0 are empty: give at least one initial condition")
+    for name, z in (("x0", x0), ("v0", v0)):
+        bad = ~np.isfinite(z)
+        if bad.any():
+            raise ValueError(
+                f"{name} holds {bad.sum()} non-finite value(s), first at index "
+                f"{np.unravel_index(np.argmax(bad), z.shape)}: all must be finite"
+            )
+    if (x0 >= 1).any():
+        raise ValueError(f"x0 = {x0.max()} is out of range: x0 < 1 (the fixed plate is at x = 1)")
+    return x0, v0
+
+
+def run_ensemble(
+    params: Params,
+    x0,
+    v0,
+    periods: int,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+    pull_in_x: float | None = None,
+    escape_x: float | None = None,
+    progress: bool | None = None,
+    record: bool = False,
+    chunk: int | None = None,
+    hook: ChunkHook | None = None,
+    desc: str = "scan",
+) -> tuple[ScanResult, np.ndarray | None]:
+    """The ensemble loop behind ``scan``, ``section_orbits`` and the basin mapper.
+
+    Integrates in chunks of periods: ``chunk`` periods if given, else as many as take about
+    CALL_SECONDS of wall time (measured on the previous chunk), so that an interrupt lands
+    within a second and the progress bar moves; the results do not depend on the chunks.
+    ``hook(state)`` (``EnsembleState``), if given, runs before the first chunk and after each.
+    With ``record`` the section states of every trajectory come back as an (n, periods + 1, 2)
+    array (rows after a trajectory's fate are left unset); else None."""
+    if not isinstance(params, Params):
+        raise TypeError(f"params must be a pullin.Params, got {type(params).__name__}")
+    periods = check_int("periods", periods, 1)
+    tab = tables(params, steps_per_period, scheme)
+    N = tab.steps
+    rule = fate_rule(params, pull_in_x, escape_x)
+    x0, v0 = initial_conditions(x0, v0)
+    shape = x0.shape
+    x = x0.ravel().copy()
+    v = v0.ravel().copy()
+    n = x.size
+    amp = np.abs(np.minimum(x, 1.0))
+    fate = initial_fates(x, v, rule)
+    when = np.zeros(n, dtype=np.int64)
+    sections = np.empty((n if record else 0, periods + 1, 2))
+    if record:
+        sections[:, 0, 0], sections[:, 0, 1] = x, v
+    work = float(n) * periods * N
+    show = work > PROGRESS_WORK if progress is None else bool(progress)
+    packed, model, packed_rule = tab.packed(), (params.alpha, params.cubic), rule.packed()
+    state = EnsembleState(0, x, v, fate)
+    done = lane_periods = 0
+    k = chunk or 1
+    if hook is not None:
+        hook(state)
+    with tqdm(total=periods, unit="period", disable=not show, desc=desc, leave=False) as bar:
+        while done < periods:
+            active = np.flatnonzero(fate == 0)
+            if active.size == 0:
+                bar.update(periods - done)
+                break
+            k = min(k, periods - done)
+            started = time.perf_counter()
+            ensemble_kernel(
+                x,
+                v,
+                amp,
+                fate,
+                when,
+                active,
+                k,
+                done,
+                N,
+                packed,
+                model,
+                packed_rule,
+                TILE,
+                sections,
+            )
+            elapsed = time.perf_counter() - started
+            lane_periods += active.size * k
+            done += k
+            bar.update(k)
+            if chunk is None:  # aim the next call at CALL_SECONDS, growing at most 4x
+                k = int(max(1, min(4 * k, k * CALL_SECONDS / max(elapsed, 1e-6))))
+            state.done = done
+            if hook is not None:
+                hook(state)
+    dead = (fate == Fate.PULL_IN) | (fate == Fate.ESCAPED)
+    exit_period = np.where(dead, (when + N - 1) // N, -1)
+    amp = np.where(fate == Fate.PULL_IN, np.maximum(amp, 1.0), amp)
+    result = ScanResult(
+        params,
+        periods,
+        N,
+        scheme,
+        rule,
+        fate.reshape(shape),
+        exit_period.reshape(shape),
+        amp.reshape(shape),
+        x.reshape(shape),
+        v.reshape(shape),
+        int(lane_periods),
+    )
+    return result, (sections if record else None)
+
+
+def scan(
+    params: Params,
+    x0,
+    v0,
+    periods: int,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+    pull_in_x: float | None = None,
+    escape_x: float | None = None,
+    progress: bool | None = None,
+) -> ScanResult:
+    """Integrate every initial condition over ``periods`` forcing periods, in parallel.
+
+    Parameters
+    ----------
+    params : Params
+        The model (eq. 4.1).
+    x0, v0 : array_like
+        Initial conditions, broadcast to one shape (any shape); x0 < 1, finite.
+    periods : int
+        The horizon, in forcing periods T = 2 pi / omega.
+    steps_per_period : int
+        N, the fixed step is h = T/N (``schemes.check_steps`` refuses a step that does not
+        resolve the spring's natural period).
+    scheme : str
+        The splitting (``schemes.SCHEMES``).
+    pull_in_x, escape_x : float, optional
+        Move the fate checks (``fates.fate_rule``; both stay proofs).
+    progress : bool, optional
+        Show a tqdm bar (default: only for long scans).
+
+    Returns
+    -------
+    ScanResult
+        Each start's fate, exit period, amplitude and last section state.
+    """
+    result, _ = run_ensemble(
+        params,
+        x0,
+        v0,
+        periods,
+        steps_per_period=steps_per_period,
+        scheme=scheme,
+        pull_in_x=pull_in_x,
+        escape_x=escape_x,
+        progress=progress,
+    )
+    return result
+
+
+def stroboscopic_map(params: Params, x, v, n: int = 1, **options) -> ScanResult:
+    """P^n on arrays of points: ``scan(params, x, v, n, **options)``; its ``x``, ``v`` are the
+    images, and starts that pull in or escape before t = nT keep their last section state with
+    the ``fate`` that says so."""
+    return scan(params, x, v, n, **options)
+
+
+@dataclass(frozen=True)
+class Orbit:
+    """An orbit of the stroboscopic map: ``points`` (k + 1, 2) are the section states
+    (x, v) at t = 0, T, ..., kT up to the last one before its fate was decided."""
+
+    points: np.ndarray
+    fate: Fate
+    exit_period: int
+
+
+def section_orbits(params: Params, x0, v0, periods: int, **options) -> list[Orbit]:
+    """Orbits of P from a handful of initial conditions (1-d arrays), for section plots.
+    ``options`` are those of ``scan``."""
+    x0 = np.atleast_1d(np.asarray(x0, dtype=float))
+    v0 = np.atleast_1d(np.asarray(v0, dtype=float))
+    if x0.ndim != 1 or v0.ndim != 1:
+        raise ValueError("section_orbits takes 1-d arrays x0 and v0")
+    res, sections = run_ensemble(params, x0, v0, periods, record=True, **options)
+    orbits = []
+    for i in range(sections.shape[0]):
+        fate = Fate(int(res.fate.flat[i]))
+        last = periods if fate == Fate.BOUNDED else max(int(res.exit_period.flat[i]) - 1, 0)
+        orbits.append(Orbit(sections[i, : last + 1].copy(), fate, int(res.exit_period.flat[i])))
+    return orbits
+
+
+@dataclass(frozen=True)
+class SectionPoints:
+    """The section points of the bounded orbits from a line of starts, for section plots:
+    ``points`` (k, 2) concatenated, ``orbit`` the index (among the bounded ones) of the orbit
+    each point belongs to, ``bounded`` which starts stayed bounded."""
+
+    points: np.ndarray
+    orbit: np.ndarray
+    bounded: np.ndarray
+
+
+def section_points(params: Params, x0, v0, periods: int, **options) -> SectionPoints:
+    """``section_orbits`` from (x0, v0), the bounded ones' points concatenated."""
+    orbits = section_orbits(params, x0, v0, periods, **options)
+    bounded = [o.points for o in orbits if o.fate == Fate.BOUNDED]
+    if not bounded:
+        return SectionPoints(np.empty((0, 2)), np.empty(0), np.zeros(len(orbits), dtype=bool))
+    labels = np.concatenate([np.full(len(p), i) for i, p in enumerate(bounded)])
+    flags = np.array([o.fate == Fate.BOUNDED for o in orbits])
+    return SectionPoints(np.concatenate(bounded), labels, flags)

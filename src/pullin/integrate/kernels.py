@@ -1,0 +1,148 @@
+"""The numba kernels of the splitting: one period of a tile of trajectories (branch-free lane
+loops that LLVM vectorises), the ensemble kernel over tiles in parallel, and the tangent map
+of one trajectory. They take the tables as ``Tables.packed()``, the model as (alpha, cubic) and
+the fates as ``FateRule.packed()``; the Python drivers are in ``ensemble`` and ``flow``."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..fates import fate_code
+from ..model import force, force_and_derivative
+
+TILE = 128  # trajectories per tile: the lane loops' length
+
+
+@njit(cache=True, inline="always")
+def period_of_tile(xl, vl, amp, code, when, m, step0, tab, model, rule):
+    """Advance lanes 0..m-1 of (xl, vl) by one period; at every step end, lanes still alive are
+    labelled (``fates.fate_code``) and their amplitude max |min(x, 1)| updated (x is clipped at
+    the plate, so a step past it does not count). ``when`` gets the step number of a label."""
+    kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
+    alpha, cubic = model
+    for j in range(m):
+        vl[j] += kick0_w * force(xl[j], kick0_V2, alpha, cubic)
+    for i in range(kick_w.size):
+        st = i % s
+        g = drift_g[st]
+        e = drift_e[st]
+        w = kick_w[i]
+        V2 = kick_V2[i]
+        if st == s - 1:
+            stepno = float(step0 + i // s + 1)
+            for j in range(m):
+                xj = xl[j] + g * vl[j]
+                vj = vl[j] * e
+                alive = code[j] == 0.0
+                amp[j] = max(amp[j], abs(min(xj, 1.0))) if alive else amp[j]
+                newc = fate_code(xj, vj, rule)
+                hit = alive and newc != 0.0
+                code[j] = newc if hit else code[j]
+                when[j] = stepno if hit else when[j]
+                xl[j] = xj
+                vl[j] = vj + w * force(xj, V2, alpha, cubic)
+        else:
+            for j in range(m):
+                xj = xl[j] + g * vl[j]
+                xl[j] = xj
+                vl[j] = vl[j] * e + w * force(xj, V2, alpha, cubic)
+
+
+@njit(parallel=True, cache=True)
+def ensemble_kernel(
+    x, v, amp, fate, when, active, n_periods, period0, steps, tab, model, rule, tile, record
+):
+    """Advance the trajectories ``active`` by n_periods, in place, tile by tile in parallel.
+
+    x, v hold section states; a trajectory that dies keeps its last section state. ``record``
+    (n, periods + 1, 2), if not empty, receives every section state of the alive trajectories.
+    Finished trajectories leave their tile at the end of each period.
+    """
+    n_active = active.size
+    n_tiles = (n_active + tile - 1) // tile
+    for t in prange(n_tiles):
+        lo = t * tile
+        m = min(n_active, lo + tile) - lo
+        idx = active[lo : lo + m].copy()
+        xl = np.empty(m)
+        vl = np.empty(m)
+        al = np.empty(m)
+        # float lanes keep the labelling loop vectorisable (codes and step numbers are exact)
+        code = np.zeros(m)
+        wl = np.zeros(m)
+        for j in range(m):
+            xl[j] = x[idx[j]]
+            vl[j] = v[idx[j]]
+            al[j] = amp[idx[j]]
+        for p in range(n_periods):
+            if m == 0:
+                break
+            step0 = (period0 + p) * steps
+            period_of_tile(xl, vl, al, code, wl, m, step0, tab, model, rule)
+            k = 0
+            for j in range(m):
+                gi = idx[j]
+                amp[gi] = al[j]
+                if code[j] != 0.0:
+                    fate[gi] = np.int8(code[j])
+                    when[gi] = np.int64(wl[j])
+                else:
+                    x[gi] = xl[j]
+                    v[gi] = vl[j]
+                    if record.shape[0] > 0:
+                        record[gi, period0 + p + 1, 0] = xl[j]
+                        record[gi, period0 + p + 1, 1] = vl[j]
+                    idx[k] = gi
+                    xl[k] = xl[j]
+                    vl[k] = vl[j]
+                    al[k] = al[j]
+                    code[k] = 0.0
+                    wl[k] = 0.0
+                    k += 1
+            m = k
+
+
+@njit(cache=True)
+def tangent_kernel(x, v, n_periods, tab, model, rule, path):
+    """P^n(x, v) and its Jacobian: the tangent map of the splitting, i.e. the same splitting
+    applied to the variational equations. Returns (x, v, J, fate code). ``path``, if not
+    empty (n_periods * N + 1 rows), receives (x, v) at t = 0 and at every step end (v is
+    then completed by the half kick that the splitting merges into the next step)."""
+    kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
+    alpha, cubic = model
+    j00, j01, j10, j11 = 1.0, 0.0, 0.0, 1.0
+    record = path.size > 0
+    if record:
+        path[0, 0] = x
+        path[0, 1] = v
+    k = 0
+    for _ in range(n_periods):
+        f, dfx = force_and_derivative(x, kick0_V2, alpha, cubic)
+        v += kick0_w * f
+        j10 += kick0_w * dfx * j00
+        j11 += kick0_w * dfx * j01
+        for i in range(kick_w.size):
+            st = i % s
+            g = drift_g[st]
+            e = drift_e[st]
+            x += g * v
+            v *= e
+            j00 += g * j10
+            j01 += g * j11
+            j10 *= e
+            j11 *= e
+            if st == s - 1:
+                if record:
+                    k += 1
+                    path[k, 0] = x
+                    path[k, 1] = v + kick0_w * force(x, kick_V2[i], alpha, cubic)
+                code = fate_code(x, v, rule)
+                if code != 0.0:
+                    return x, v, np.array([[j00, j01], [j10, j11]]), int(code)
+            w = kick_w[i]
+            f, dfx = force_and_derivative(x, kick_V2[i], alpha, cubic)
+            v += w * f
+            j10 += w * dfx * j00
+            j11 += w * dfx * j01
+    return x, v, np.array([[j00, j01], [j10, j11]]), 0

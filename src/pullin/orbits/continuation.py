@@ -1,0 +1,377 @@
+"""Continuation of periodic orbits in a parameter (c or omega), and their folds: the
+saddle-nodes where a stable nT orbit meets its unstable partner and both disappear (the damping
+c* of section 4 is such a fold in c)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..integrate.flow import map_jacobian
+from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int
+from ..model import Params
+from .floquet import classify
+from .shooting import OrbitNotFound, PeriodicOrbit, find_orbit, point_text
+
+CONTINUATION_PARAMETERS = ("c", "omega")
+
+
+@dataclass(frozen=True)
+class Fold:
+    """A saddle-node (fold) of nT orbits: at ``value`` of ``parameter`` the stable and the
+    unstable orbit meet at ``point``; ``residual`` = |(P^n(z) - z, det(DP^n - I))|."""
+
+    parameter: str
+    value: float
+    point: np.ndarray
+    period: int
+    params: Params
+    residual: float
+    steps_per_period: int
+    scheme: str
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A branch of nT orbits against ``parameter``: per point its ``values``, first section
+    point ``points`` (k, 2), ``traces`` of DP^n and ``kinds``; the ``folds`` passed on the way
+    and ``end``, why the continuation stopped."""
+
+    parameter: str
+    period: int
+    values: np.ndarray
+    points: np.ndarray
+    traces: np.ndarray
+    kinds: tuple
+    folds: tuple
+    end: str
+    steps_per_period: int
+    scheme: str
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Which points of the branch are linearly stable."""
+        return np.array([k.stable for k in self.kinds])
+
+
+def _with(params: Params, parameter: str, value: float) -> Params:
+    return params.replace(**{parameter: value})
+
+
+def _lowest(parameter: str) -> float:
+    return 0.0 if parameter == "c" else 1e-300
+
+
+def _shoot(params, parameter, n, y, scale, N, scheme):
+    """F(y) = P^n(z; p) - z and its 2x3 Jacobian in y = (x, v, p / scale), with the raw
+    Jacobian DP^n; dP^n/dp by central differences (step 1e-5 scale; one-sided, second order,
+    at the end of p's range, e.g. c = 0)."""
+    p = y[2] * scale
+
+    def image_at(value):
+        q = _with(params, parameter, value)
+        m = map_jacobian(q, y[0], y[1], n, steps_per_period=N, scheme=scheme)
+        return m.image, m.jacobian
+
+    image, jac = image_at(p)
+    h = 1e-5 * scale
+    if p - h >= _lowest(parameter):
+        dp = (image_at(p + h)[0] - image_at(p - h)[0]) / (2 * h)
+    else:
+        dp = (-3 * image + 4 * image_at(p + h)[0] - image_at(p + 2 * h)[0]) / (2 * h)
+    return image - y[:2], np.column_stack([jac - np.eye(2), dp * scale]), jac
+
+
+def _tangent(J, previous):
+    t = np.linalg.svd(J)[2][-1]
+    return t if t @ previous >= 0 else -t
+
+
+def locate_fold(
+    params: Params,
+    period: int,
+    parameter: str,
+    point,
+    value: float,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+    tol: float = 1e-10,
+    max_iter: int = 30,
+) -> Fold:
+    """Refine a fold by Newton on the augmented system G(x, v, p) = (P^n(z) - z,
+    det(DP^n(z) - I)) = 0, whose Jacobian (central differences) is regular at a generic fold,
+    to |G| <= tol (the round-off floor of P^n is ~1e-13 n). Raises ``OrbitNotFound`` if it
+    does not converge."""
+    if parameter not in CONTINUATION_PARAMETERS:
+        raise ValueError(f"parameter = {parameter!r} is unknown: one of {CONTINUATION_PARAMETERS}")
+    n = check_int("period", period, 1)
+    N = steps_per_period
+    y = np.array([*np.ravel(point)[:2], value], dtype=float)
+
+    def G(y):
+        q = _with(params, parameter, y[2])
+        m = map_jacobian(q, y[0], y[1], n, steps_per_period=N, scheme=scheme)
+        return np.array([*(m.image - y[:2]), np.linalg.det(m.jacobian - np.eye(2))])
+
+    try:
+        g = G(y)
+    except ValueError as err:
+        raise OrbitNotFound(
+            f"no {n}T fold near {point_text(point)}, {parameter} = {value}: {err}"
+        ) from None
+    for _ in range(max_iter):
+        if np.linalg.norm(g) < tol:
+            break
+        steps = np.array([1e-7, 1e-7, 1e-5 * max(abs(y[2]), 1e-9)])
+        try:
+            D = np.column_stack([(G(y + e) - G(y - e)) / (2 * e.sum()) for e in np.diag(steps)])
+            dy = np.linalg.solve(D, -g)
+        except (ValueError, np.linalg.LinAlgError):
+            raise OrbitNotFound(
+                f"the {n}T fold system cannot be solved at {point_text(y)}, {parameter} = {y[2]}"
+            ) from None
+        scale = 1.0
+        while True:
+            trial = y + scale * dy
+            try:
+                g_trial = G(trial)
+                if np.linalg.norm(g_trial) < np.linalg.norm(g):
+                    break
+            except ValueError:
+                pass
+            scale *= 0.5
+            if scale < 1e-6:
+                raise OrbitNotFound(
+                    f"the {n}T fold in {parameter} stalled at {point_text(y)}, {y[2]}: "
+                    f"|G| = {np.linalg.norm(g):.2e}"
+                )
+        y, g = trial, g_trial
+    else:
+        raise OrbitNotFound(
+            f"the {n}T fold in {parameter} did not converge from {point_text(point)}, {value}: "
+            f"|G| = {np.linalg.norm(g):.2e}"
+        )
+    return Fold(
+        parameter,
+        float(y[2]),
+        y[:2].copy(),
+        n,
+        _with(params, parameter, y[2]),
+        float(np.linalg.norm(g)),
+        N,
+        scheme,
+    )
+
+
+def continue_orbit(
+    orbit: PeriodicOrbit,
+    parameter: str,
+    stop: float,
+    *,
+    step: float = 0.02,
+    max_step: float = 0.1,
+    max_points: int = 400,
+    stop_at_fold: bool = False,
+    bounds: tuple[float, float] | None = None,
+    tol: float = 1e-11,
+) -> Branch:
+    """Pseudo-arclength continuation of ``orbit`` in ``parameter`` ('c' or 'omega') from its
+    value towards ``stop``, through folds.
+
+    Unknowns y = (x, v, p / s) with s = 1/|dz/dp| at the start (so the first tangent is at 45
+    degrees); predictor along the null vector of [DP^n - I, dP^n/dp], corrector Newton on
+    {P^n(z) - z = 0, t . (y - y_pred) = 0}; the arclength step adapts between 1e-9 and
+    ``max_step``. A fold is where the tangent's p-component changes sign; each is refined by
+    ``locate_fold``. Stops at ``stop``, when p leaves its range (c < 0, omega <= 0) or
+    ``bounds``, after ``max_points``, at the first fold if ``stop_at_fold``, or when the step
+    collapses."""
+    if parameter not in CONTINUATION_PARAMETERS:
+        raise ValueError(f"parameter = {parameter!r} is unknown: one of {CONTINUATION_PARAMETERS}")
+    params, n, N, scheme = orbit.params, orbit.period, orbit.steps_per_period, orbit.scheme
+    p0 = float(getattr(params, parameter))
+    direction = 1.0 if stop > p0 else -1.0
+    y = np.array([*orbit.points[0], 1.0])
+    # scale: dz/dp at the start, from the 2x2 system (DP^n - I) dz = -dP^n/dp
+    F, J, jac = _shoot(params, parameter, n, np.array([*orbit.points[0], p0]), 1.0, N, scheme)
+    dzdp = np.linalg.solve(J[:, :2], -J[:, 2])
+    scale = float(np.clip(1.0 / max(np.linalg.norm(dzdp), 1e-12), 1e-9, 1.0))
+    y[2] = p0 / scale
+    F, J, jac = _shoot(params, parameter, n, y, scale, N, scheme)
+    t = _tangent(J, np.array([0.0, 0.0, direction]))
+    values, points, traces, kinds, folds = [p0], [y[:2].copy()], [np.trace(jac)], [orbit.kind], []
+    h, end = step, "max_points"
+    while len(values) < max_points:
+        pred = y + h * t
+        if pred[2] * scale < _lowest(parameter):
+            # the branch leaves the parameter range: close it with the orbit at its end
+            try:
+                last = find_orbit(
+                    _with(params, parameter, _lowest(parameter)),
+                    n,
+                    y[:2],
+                    steps_per_period=N,
+                    scheme=scheme,
+                )
+            except OrbitNotFound:
+                end = "parameter range"
+                break
+            values.append(_lowest(parameter))
+            points.append(last.points[0])
+            traces.append(float(np.trace(last.monodromy)))
+            kinds.append(last.kind)
+            end = "parameter range"
+            break
+        z = pred.copy()
+        converged = False
+        for _ in range(8):
+            try:
+                F, J, jac = _shoot(params, parameter, n, z, scale, N, scheme)
+            except ValueError:
+                break
+            if np.linalg.norm(F) < tol * (1 + np.abs(z[:2]).max()):
+                converged = True
+                break
+            A = np.vstack([J, t])
+            rhs = -np.concatenate([F, [t @ (z - pred)]])
+            z = z + np.linalg.solve(A, rhs)
+        if not converged:
+            h *= 0.5
+            if h < 1e-9:
+                end = "step collapsed"
+                break
+            continue
+        t_new = _tangent(J, t)
+        p_new = z[2] * scale
+        det = math.exp(
+            -_with(params, parameter, p_new).c * n * _with(params, parameter, p_new).period
+        )
+        fold_here = np.sign(t_new[2]) != np.sign(t[2])
+        y, t = z, t_new
+        values.append(p_new)
+        points.append(y[:2].copy())
+        traces.append(float(np.trace(jac)))
+        kinds.append(classify(float(np.trace(jac)), det))
+        if fold_here:
+            try:
+                folds.append(
+                    locate_fold(
+                        params, n, parameter, y[:2], p_new, steps_per_period=N, scheme=scheme
+                    )
+                )
+            except OrbitNotFound:
+                end = f"fold near {parameter} = {p_new:.6g} not refined"
+                break
+            if stop_at_fold:
+                end = "fold"
+                break
+        if (p_new - stop) * direction >= 0:
+            end = "stop"
+            break
+        if bounds is not None and not bounds[0] <= p_new <= bounds[1]:
+            end = "left bounds"
+            break
+        h = min(h * 1.5, max_step)
+    return Branch(
+        parameter,
+        n,
+        np.array(values),
+        np.array(points),
+        np.array(traces),
+        tuple(kinds),
+        tuple(folds),
+        end,
+        N,
+        scheme,
+    )
+
+
+def critical_damping(
+    params: Params,
+    period: int,
+    guess,
+    *,
+    c_max: float = 1.0,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+) -> Fold:
+    """The damping c* at which the nT orbit through ``guess`` (found at ``params``, usually
+    c = 0) meets its unstable partner and both disappear (a fold of P^n in c): continuation in
+    c from params.c up to ``c_max``, refined on the augmented fold system. Returns the Fold
+    (``value`` is c*); raises ``OrbitNotFound`` when no fold lies below c_max."""
+    orbit = find_orbit(params, period, guess, steps_per_period=steps_per_period, scheme=scheme)
+    branch = continue_orbit(orbit, "c", c_max, stop_at_fold=True)
+    if not branch.folds:
+        raise OrbitNotFound(
+            f"no fold of the {period}T orbit at {point_text(orbit.points[0])} for c up to {c_max} "
+            f"(continuation ended: {branch.end})"
+        )
+    return branch.folds[0]
+
+
+def fold_curve(
+    fold: Fold, stop: float, *, step: float = 0.005, min_step: float = 1e-5
+) -> tuple[np.ndarray, list[Fold]]:
+    """Follow a fold of nT orbits in c (``fold.parameter == 'c'``) through omega from
+    fold.params.omega to ``stop``: Newton on the augmented system at each omega from the
+    previous fold, at the fold's own steps per period and scheme, the omega step halved on
+    failure (down to ``min_step``) and regrown after success. Returns the omegas reached and their folds; it ends where the fold cannot be
+    continued (the family dies, or c* reaches 0)."""
+    if fold.parameter != "c":
+        raise ValueError(f"fold.parameter = {fold.parameter!r}: fold_curve follows folds in c")
+    direction = 1.0 if stop > fold.params.omega else -1.0
+    omegas, folds = [fold.params.omega], [fold]
+    h = step
+    while (stop - omegas[-1]) * direction > 1e-12 and h >= min_step:
+        omega = omegas[-1] + direction * min(h, abs(stop - omegas[-1]))
+        try:
+            nxt = locate_fold(
+                folds[-1].params.replace(omega=omega),
+                fold.period,
+                "c",
+                folds[-1].point,
+                folds[-1].value,
+                steps_per_period=fold.steps_per_period,
+                scheme=fold.scheme,
+            )
+        except OrbitNotFound:
+            h *= 0.5
+            continue
+        if nxt.value <= 0:
+            break
+        omegas.append(omega)
+        folds.append(nxt)
+        h = min(2 * h, step)
+    return np.array(omegas), folds
+
+
+def follow(
+    orbit: PeriodicOrbit, parameter: str, value: float, *, steps: int = 8
+) -> PeriodicOrbit:
+    """The orbit continued to ``parameter`` = ``value`` by natural continuation: Newton at
+    ``steps`` equally spaced values from the orbit's own, each from the previous orbit (at the
+    orbit's steps per period and scheme). For moving a c = 0 orbit to a small damping, where no
+    fold lies in between; raises ``OrbitNotFound`` where the orbit cannot be followed."""
+    if parameter not in CONTINUATION_PARAMETERS:
+        raise ValueError(f"parameter = {parameter!r} is unknown: one of {CONTINUATION_PARAMETERS}")
+    steps = check_int("steps", steps, 1)
+    start = float(getattr(orbit.params, parameter))
+    current = orbit
+    for value_k in np.linspace(start, value, steps + 1)[1:]:
+        params = _with(orbit.params, parameter, float(value_k))
+        try:
+            current = find_orbit(
+                params,
+                orbit.period,
+                current.points[0],
+                steps_per_period=orbit.steps_per_period,
+                scheme=orbit.scheme,
+            )
+        except OrbitNotFound as err:
+            raise OrbitNotFound(
+                f"the {orbit.period}T orbit at {point_text(orbit.points[0])} cannot be followed "
+                f"from {parameter} = {start:g} to {value:g} (lost at {value_k:g}): {err}"
+            ) from None
+    return current

@@ -1,0 +1,362 @@
+"""Periodic orbits by multiple shooting: an nT-periodic solution of eq. (4.1) is a fixed point
+of P^n, found by damped Newton on the orbit cut into short segments of the same splitting
+(``integrate.flow.segment_flow``); its Floquet multipliers come from tr DP^n and the exact
+det DP^n = exp(-c n T)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..fates import fate_rule
+from ..integrate.flow import Trajectory, segment_flow, segment_path
+from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int, tables
+from ..model import Params, real_roots
+from .floquet import OrbitKind, classify, multipliers, rotation_number
+
+# |P^d(z) - z| below this (relative to 1 + |z|) at a proper divisor d of n: not minimal
+MINIMAL_PERIOD_TOL = 1e-7
+
+
+class OrbitNotFound(RuntimeError):
+    """Newton's method did not converge to a periodic orbit of the requested minimal period
+    (or the orbit asked for does not exist at these parameters)."""
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """An nT-periodic orbit: ``points`` (n, 2) are its section states z, P z, ..., P^{n-1} z,
+    ``monodromy`` is DP^n at points[0] and ``multipliers`` its eigenvalues (largest modulus
+    first, from tr DP^n and the exact det DP^n = exp(-c n T), so that a multiplier ~1e-10 of a
+    strong saddle is not lost to round-off). ``shooting_states`` (n q, 2) are the start states
+    of the q segments per period from points[0]; ``residual`` is the shooting residual at
+    convergence, after ``iterations`` Newton steps."""
+
+    params: Params
+    period: int
+    points: np.ndarray
+    monodromy: np.ndarray
+    multipliers: np.ndarray
+    residual: float
+    iterations: int
+    steps_per_period: int
+    scheme: str
+    shooting_states: np.ndarray
+
+    @property
+    def det(self) -> float:
+        """det DP^n = exp(-c n T) (Liouville; the splitting preserves it exactly)."""
+        return math.exp(-self.params.c * self.period * self.params.period)
+
+    @property
+    def kind(self) -> OrbitKind:
+        return classify(float(np.trace(self.monodromy)), self.det)
+
+    @property
+    def stable(self) -> bool:
+        """Linearly stable: elliptic at c = 0, an attracting node or focus at c > 0."""
+        return self.kind.stable
+
+    @property
+    def rotation(self) -> float:
+        """The Floquet rotation number arg(mu_1) / 2 pi (0 or 1/2 for real multipliers)."""
+        return rotation_number(complex(self.multipliers[0]))
+
+    def on_axis(self) -> np.ndarray:
+        """The orbit's section point nearest the symmetry line v = 0."""
+        return self.points[int(np.argmin(np.abs(self.points[:, 1])))]
+
+    def path(self) -> Trajectory:
+        """x(t), v(t) over the whole orbit, t in [0, nT], at every step end, each segment
+        integrated from its own shooting state: accurate even where one shot from points[0]
+        would be ruined by the orbit's instability."""
+        q = self.shooting_states.shape[0] // self.period
+        pieces = _segments(self.params, self.steps_per_period, self.scheme, q)
+        rule = fate_rule(self.params)
+        rows = [self.shooting_states[:1]]
+        for j, z in enumerate(self.shooting_states):
+            rows.append(segment_path(self.params, pieces[j % q], z[0], z[1], rule)[1:])
+        xv = np.concatenate(rows)
+        t = np.arange(xv.shape[0]) * (self.params.period / self.steps_per_period)
+        from ..fates import Fate
+
+        return Trajectory(t, xv[:, 0].copy(), xv[:, 1].copy(), Fate.BOUNDED)
+
+
+def _segments(params: Params, steps_per_period: int, scheme: str, q: int) -> list:
+    tab = tables(params, steps_per_period, scheme)
+    cuts = [round(i * tab.steps / q) for i in range(q + 1)]
+    return [tab.segment(a, b) for a, b in itertools.pairwise(cuts)]
+
+
+def point_text(z) -> str:
+    x, v = np.ravel(z)[:2]
+    return f"({x:.10g}, {v:.10g})"
+
+
+def _default_segments(period: int) -> int:
+    """Shooting segments per period: at least 32 segments over the orbit."""
+    return max(1, -(-32 // period))
+
+
+def find_orbit(
+    params: Params,
+    period: int,
+    guess,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+    segments_per_period: int | None = None,
+    tol: float = 1e-11,
+    max_iter: int = 50,
+    max_distance: float | None = None,
+) -> PeriodicOrbit:
+    """The nT-periodic orbit (n = ``period``) through a fixed point of P^n near ``guess``.
+
+    Multiple shooting: the orbit is cut into m = n q segments (q = ``segments_per_period``,
+    default max(1, ceil(32/n))) of the same splitting, with unknown start states z_0..z_{m-1}
+    and residuals Phi_j(z_j) - z_{j+1 mod m}; a damped Newton step (halved up to 30 times
+    until the residual decreases and every segment stays defined) solves the block-cyclic
+    linear system. Short segments keep Newton convergent for strongly unstable orbits (a T
+    saddle near the potential's hilltop has multipliers ~1e4), where single shooting on
+    P^n(z) - z has a tiny basin. Converged when the residual is <= tol (1 + |z|).
+
+    Parameters
+    ----------
+    params : Params
+    period : int
+        n, the period in forcing periods.
+    guess : (float, float)
+        A point (x, v) near the orbit.
+    steps_per_period, scheme
+        The discretisation (as for ``scan``).
+    segments_per_period : int, optional
+        Shooting segments per period.
+    tol : float
+        Residual tolerance, relative to 1 + |z|.
+    max_iter : int
+        Newton iterations.
+    max_distance : float, optional
+        Refuse an orbit none of whose points lies within this distance of ``guess``.
+
+    Returns
+    -------
+    PeriodicOrbit
+        ``points`` start at the section point nearest ``guess``; ``monodromy`` = DP^n there.
+
+    Raises
+    ------
+    OrbitNotFound
+        When Newton fails, when the linear system is singular (a fold: the orbit is not
+        isolated), when the orbit's minimal period is a proper divisor of n, or when it lies
+        farther than ``max_distance`` from the guess.
+    """
+    n = check_int("period", period, 1)
+    z0 = np.asarray(guess, dtype=float).reshape(-1)
+    if z0.shape != (2,) or not np.isfinite(z0).all():
+        raise ValueError(f"guess = {guess!r} must be a finite point (x, v)")
+    if not 0 < tol < 1e-3:
+        raise ValueError(f"tol = {tol} is out of range: 0 < tol < 1e-3")
+    max_iter = check_int("max_iter", max_iter, 1)
+    q = _default_segments(n) if segments_per_period is None else segments_per_period
+    q = check_int("segments_per_period", q, 1)
+    if q > steps_per_period:
+        raise ValueError(
+            f"segments_per_period = {q} is out of range: at most steps_per_period = "
+            f"{steps_per_period}"
+        )
+    pieces = _segments(params, steps_per_period, scheme, q)
+    rule = fate_rule(params)
+    m = n * q
+
+    def flow(j, z):
+        return segment_flow(params, pieces[j % q], z[0], z[1], rule)
+
+    def carried(z):
+        """Start states: the guess carried forward (None where it dies on the way)."""
+        Z = np.empty((m, 2))
+        Z[0] = z
+        for j in range(1, m):
+            try:
+                Z[j], _ = flow(j - 1, Z[j - 1])
+            except ValueError:
+                return None
+        return Z
+
+    def residual(Z):
+        images, jacs = zip(*(flow(j, Z[j]) for j in range(m)), strict=True)
+        return np.array(images) - np.roll(Z, -1, axis=0), jacs
+
+    def system(jacs):
+        A = np.zeros((2 * m, 2 * m))
+        for j, jac in enumerate(jacs):
+            A[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = jac
+            k = (j + 1) % m
+            A[2 * j : 2 * j + 2, 2 * k : 2 * k + 2] -= np.eye(2)
+        return A
+
+    # near an equilibrium of the averaged field (a T orbit near the hilltop) the constant
+    # guess works where the carried one pulls in
+    R = None
+    for Z in (carried(z0), np.tile(z0, (m, 1))):
+        try:
+            R, jacs = residual(Z) if Z is not None else (None, None)
+        except ValueError:
+            continue
+        if R is not None:
+            break
+    if R is None:
+        raise OrbitNotFound(
+            f"no {n}T orbit near {point_text(z0)}: the trajectory pulls in or escapes"
+        )
+    norm = float(np.linalg.norm(R))
+    iterations = 0
+    while norm > tol * (1.0 + float(np.abs(Z).max())):
+        if iterations == max_iter:
+            raise OrbitNotFound(
+                f"Newton for a {n}T orbit did not converge in {max_iter} iterations from "
+                f"{point_text(z0)}: residual {norm:.3g} at {point_text(Z[0])}"
+            )
+        iterations += 1
+        try:
+            step = np.linalg.solve(system(jacs), -R.ravel()).reshape(m, 2)
+        except np.linalg.LinAlgError:
+            raise OrbitNotFound(
+                f"the shooting system is singular at {point_text(Z[0])}: a fold, the {n}T "
+                "orbit is not isolated"
+            ) from None
+        scale = 1.0
+        for _ in range(30):
+            trial = Z + scale * step
+            try:
+                R_trial, jacs_trial = residual(trial)
+            except ValueError:
+                R_trial = None
+            if R_trial is not None and np.linalg.norm(R_trial) < norm:
+                break
+            scale *= 0.5
+        else:
+            raise OrbitNotFound(
+                f"Newton for a {n}T orbit stalled at {point_text(Z[0])} (residual {norm:.3g}) "
+                f"after {iterations} iterations from guess {point_text(z0)}"
+            )
+        Z, R, jacs, norm = trial, R_trial, jacs_trial, float(np.linalg.norm(R_trial))
+
+    points = Z[::q].copy()
+    scale = 1.0 + float(np.abs(points).max())
+    for d in range(1, n):
+        if n % d == 0 and np.hypot(*(points[d] - points[0])) < MINIMAL_PERIOD_TOL * scale:
+            raise OrbitNotFound(
+                f"Newton from {point_text(z0)} converged to a {d}T orbit at "
+                f"{point_text(points[0])}, whose minimal period is {d}T, not {n}T"
+            )
+    distances = np.hypot(*(points - z0).T)
+    start = int(np.argmin(distances))
+    if max_distance is not None and distances[start] > max_distance:
+        raise OrbitNotFound(
+            f"Newton from {point_text(z0)} converged to a {n}T orbit at "
+            f"{point_text(points[start])}, {distances[start]:.3g} away: farther than "
+            f"max_distance = {max_distance:g}"
+        )
+    points = np.roll(points, -start, axis=0)
+    states = np.roll(Z, -start * q, axis=0)
+    monodromy = np.eye(2)
+    for j in range(m):
+        monodromy = jacs[(start * q + j) % m] @ monodromy
+    det = math.exp(-params.c * n * params.period)
+    return PeriodicOrbit(
+        params,
+        n,
+        points,
+        monodromy,
+        multipliers(float(np.trace(monodromy)), det),
+        norm,
+        iterations,
+        steps_per_period,
+        scheme,
+        states,
+    )
+
+
+def same_orbit(a: PeriodicOrbit, b: PeriodicOrbit) -> bool:
+    """Two nT orbits are the same when a point of one lies within 1e-7 (relative) of a point
+    of the other."""
+    if a.period != b.period:
+        return False
+    scale = MINIMAL_PERIOD_TOL * (1.0 + float(np.abs(a.points).max()))
+    return bool(np.hypot(*(a.points - b.points[0]).T).min() < scale)
+
+
+def find_orbits(params: Params, period: int, guesses, **options) -> list[PeriodicOrbit]:
+    """The distinct nT orbits that Newton reaches from ``guesses`` (an (m, 2) array), in the
+    order first found; guesses that fail or land on a known orbit are dropped (``same_orbit``).
+    ``options`` are those of ``find_orbit``."""
+    found: list[PeriodicOrbit] = []
+    for guess in np.asarray(guesses, dtype=float).reshape(-1, 2):
+        try:
+            orbit = find_orbit(params, period, guess, **options)
+        except OrbitNotFound:
+            continue
+        if not any(same_orbit(known, orbit) for known in found):
+            found.append(orbit)
+    return found
+
+
+def recurrence_period(points, max_period: int = 20, tol: float = 1e-3) -> int | None:
+    """The smallest p <= ``max_period`` with |z_k - z_(k-p)| < ``tol`` at the last section point
+    z_k of ``points`` ((k + 1, 2), an orbit of P), or None: the period an orbit has settled on,
+    a guess for ``find_orbit``. None also when the orbit is shorter than max_period + 1."""
+    points = np.asarray(points, dtype=float)
+    max_period = check_int("max_period", max_period, 1)
+    if points.ndim != 2 or points.shape[1] != 2:
+        raise ValueError(f"points has shape {points.shape}: an orbit of P is (k + 1, 2)")
+    for p in range(1, min(max_period, points.shape[0] - 1) + 1):
+        if np.hypot(*(points[-1] - points[-1 - p])) < tol:
+            return p
+    return None
+
+
+def equilibrium_guesses(params: Params) -> np.ndarray:
+    """Starting points (x_e, 0) for T-periodic orbits: the equilibria of the averaged field,
+    roots x_e < 1 of h(x)(1 - x)^2 = <V^2> = Vd^2 + f^2/2, sorted. For small forcing the T
+    orbits continue from them (the centre, the saddle near the hilltop and, for alpha > 0, the
+    saddle beyond x = -1/alpha)."""
+    mean_V2 = params.Vd**2 + params.f**2 / 2
+
+    def g(x):
+        return params.restoring_force(np.asarray(x, dtype=float)) * (1 - x) ** 2 - mean_V2
+
+    grid = np.concatenate([-np.geomspace(1e6, 1e-9, 4000), np.linspace(0.0, 1.0, 20001)[:-1]])
+    roots = real_roots(g, grid)
+    return np.column_stack([roots, np.zeros_like(roots)])
+
+
+def central_orbit(
+    params: Params,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+) -> PeriodicOrbit:
+    """The central T-periodic orbit, the one the paper calls "the T-periodic solution at the
+    origin": continued from the equilibrium of the averaged field nearest the rest position
+    with x_e >= 0 (Newton from (x_e, 0), which it must stay within 0.25 of).
+
+    Raises ``OrbitNotFound`` naming the parameters when the averaged field has no equilibrium
+    in [0, 1) (the electrostatic force beats the spring everywhere: every start pulls in) or
+    Newton fails there."""
+    mean_V2 = params.Vd**2 + params.f**2 / 2
+    near = [z for z in equilibrium_guesses(params) if 0 <= z[0] < 1]
+    if not near:
+        raise OrbitNotFound(
+            f"no central T orbit at {params}: the averaged field has no equilibrium in [0, 1) "
+            f"(<V^2> = Vd^2 + f^2/2 = {mean_V2:.4g} exceeds max h(x)(1 - x)^2 there)"
+        )
+    try:
+        return find_orbit(
+            params, 1, near[0], steps_per_period=steps_per_period, scheme=scheme, max_distance=0.25
+        )
+    except OrbitNotFound as err:
+        raise OrbitNotFound(f"no central T orbit at {params}: {err}") from None

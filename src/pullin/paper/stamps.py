@@ -1,0 +1,80 @@
+"""Content stamps for make: ``build/stamps/<profile>/<notebook>.digest`` holds a digest of
+what the notebook's batch run depends on, and is rewritten only when that digest changes, so
+make reruns a notebook exactly when its content changed, never because a file was touched
+(``jupytext --sync`` touches every paired .py).
+
+The digest covers the notebook's source, its params file, the package modules its batch
+cells import (the transitive closure, ``pullin._deps``; the explorer cell, tagged
+``explorer``, runs only in JupyterLab and does not count) and the lock. Standard library only:
+the Makefile runs it with the system python3 while it reads its rules, before any environment
+exists, so ``make -n figures`` shows the truth.
+
+    python3 src/pullin/paper/stamps.py --profile paper
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import re
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve()
+ROOT = HERE.parents[3]
+_spec = importlib.util.spec_from_file_location("pullin_deps", HERE.parents[1] / "_deps.py")
+_deps = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_deps)
+
+_CELL = re.compile(r"^# %%(.*)$")
+
+
+def batch_source(notebook: Path) -> str:
+    """The code of a py:percent notebook without its explorer cell(s)."""
+    keep, out = True, []
+    for line in notebook.read_text().splitlines():
+        header = _CELL.match(line)
+        if header:
+            keep = "explorer" not in header.group(1)
+        if keep:
+            out.append(line)
+    return "\n".join(out)
+
+
+def dependencies(notebook: Path, profile: str, root: Path = ROOT) -> list[Path]:
+    """The files a notebook's batch run under ``profile`` depends on."""
+    modules = _deps.closure([], source=batch_source(notebook))
+    extra = [root / "params" / profile / f"{notebook.stem}.yaml", root / "environment.lock"]
+    return [notebook, *modules, *(p for p in extra if p.is_file())]
+
+
+def update(profile: str, root: Path = ROOT) -> list[Path]:
+    """Rewrite the stamps of ``profile`` whose digest changed; returns those rewritten."""
+    folder = root / "build" / "stamps" / profile
+    folder.mkdir(parents=True, exist_ok=True)
+    changed = []
+    for notebook in sorted((root / "notebooks").glob("[0-9][0-9]_*.py")):
+        stamp = folder / f"{notebook.stem}.digest"
+        digest = _deps.digest(dependencies(notebook, profile, root)) + "\n"
+        if not stamp.is_file() or stamp.read_text() != digest:
+            stamp.write_text(digest)
+            changed.append(stamp)
+    return changed
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="update the notebooks' content stamps")
+    parser.add_argument("--profile", default="paper")
+    parser.add_argument("--list", action="store_true", help="print each notebook's dependencies")
+    args = parser.parse_args(argv)
+    if args.list:
+        for notebook in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py")):
+            files = dependencies(notebook, args.profile)
+            print(notebook.stem + ": " + " ".join(str(p.relative_to(ROOT)) for p in files))
+        return 0
+    update(args.profile)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

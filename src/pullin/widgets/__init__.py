@@ -1,0 +1,34 @@
+"""Explorers for JupyterLab: sliders, clicks and a zoom box over the package's own kernels.
+
+Each explorer is an ipywidgets box (``.widget``; displaying the explorer displays it) around an
+ipympl canvas, a live matplotlib figure whose clicks and drags reach matplotlib's event
+handlers. A control change schedules a redraw through a ``Debouncer``: while the user keeps
+moving a slider, each new value cancels the redraw still pending, and only the last one runs.
+The numerics are the package's (``scan``, ``section_orbits``, ``AttractorMapper``, ``orbits``,
+``bounds``); numba compiles each kernel once per machine (its cache), so after the first draw a
+redraw at the default sizes costs well under a second (``make bench`` prints it). Needs the
+``[lab]`` extra.
+
+- ``SectionExplorer``: the Poincare section; a click launches an orbit, T and nT orbits overlay.
+- ``MapExplorer``: amplitude or basin map at low resolution; a zoom box recomputes a sub-region.
+- ``BoundsExplorer``: which theorem or lemma of sections 2-3 applies, and the simulated outcome.
+"""
+
+from .._extras import require
+
+require("lab", "ipywidgets", "ipympl", "matplotlib")
+
+from .analytic import BoundsExplorer
+from .base import DEBOUNCE_SECONDS, MODEL_RANGES, Debouncer, Explorer
+from .maps import MapExplorer
+from .section import SectionExplorer
+
+__all__ = [
+    "DEBOUNCE_SECONDS",
+    "MODEL_RANGES",
+    "BoundsExplorer",
+    "Debouncer",
+    "Explorer",
+    "MapExplorer",
+    "SectionExplorer",
+]

@@ -1,0 +1,199 @@
+"""The frame every explorer shares: a debounced redraw cycle, sliders, an ipympl canvas in
+the project's style and a status line (``Explorer``), and a small bounded cache."""
+
+
+from __future__ import annotations
+
+import asyncio
+import html
+import math
+import time
+import warnings
+from collections import OrderedDict
+from collections.abc import Callable
+
+import ipywidgets as widgets
+import matplotlib as mpl
+from matplotlib.figure import Figure
+
+from ..model import Params
+from ..orbits.shooting import OrbitNotFound, PeriodicOrbit
+from ..paper.plotting import STYLE
+
+# importing ipympl switches pyplot to its backend; the explorers make their own canvases, so
+# keep the user's (Agg in batch, inline in a notebook)
+_backend = mpl.rcParams["backend"]
+from ipympl.backend_nbagg import Canvas, FigureManager  # noqa: E402
+
+mpl.use(_backend)
+
+DEBOUNCE_SECONDS = 0.15  # quiet time after the last control change before a redraw
+MODEL_RANGES = {  # slider (min, max, step) of each model parameter, in display order
+    "omega": (0.8, 1.8, 0.005),
+    "c": (0.0, 0.02, 0.0001),
+    "alpha": (0.0, 3.0, 0.05),
+    "Vd": (-0.6, 0.6, 0.005),
+    "f": (0.0, 0.8, 0.005),
+}
+
+
+class Recent(OrderedDict):
+    """A dict that keeps only the ``size`` most recently stored entries (per-parameter caches
+    of an explorer, which would otherwise grow with every slider value)."""
+
+    def __init__(self, size: int = 32) -> None:
+        super().__init__()
+        self.size = size
+
+    def __setitem__(self, key, value) -> None:
+        super().__setitem__(key, value)
+        self.move_to_end(key)
+        while len(self) > self.size:
+            self.popitem(last=False)
+
+
+class Debouncer:
+    """Calls ``action()`` once the calls have stopped for ``delay`` seconds.
+
+    Inside a running asyncio loop (the Jupyter kernel) each call cancels the pending one and
+    schedules a new one with ``loop.call_later``; slider events that queued up behind a long
+    redraw therefore coalesce into one redraw. Without a running loop (scripts, tests) it calls
+    at once. An exception in a scheduled call goes to ``on_error``, since nothing else would
+    see it."""
+
+    def __init__(self, action: Callable[[], None], delay: float, on_error: Callable) -> None:
+        if not delay >= 0:
+            raise ValueError(f"delay = {delay} is out of range: delay >= 0 seconds")
+        self.action, self.delay, self.on_error = action, delay, on_error
+        self._pending: asyncio.TimerHandle | None = None
+
+    def __call__(self, *_) -> None:
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:
+            self.action()
+            return
+        if self._pending is not None:
+            self._pending.cancel()
+        self._pending = loop.call_later(self.delay, self._fire)
+
+    @property
+    def pending(self) -> bool:
+        return self._pending is not None
+
+    def _fire(self) -> None:
+        self._pending = None
+        try:
+            self.action()
+        except Exception as err:  # a callback of the event loop: report, don't lose it
+            self.on_error(err)
+
+
+def slider(name: str, value: float, low: float, high: float, step: float, integer=False):
+    if not low <= value <= high:
+        raise ValueError(
+            f"{name} = {value} is out of range of its slider: {low} <= {name} <= {high}"
+        )
+    kind = widgets.IntSlider if integer else widgets.FloatSlider
+    options = {} if integer else {"readout_format": ".4g"}
+    slider = kind(
+        value=value,
+        min=low,
+        max=high,
+        step=step,
+        description=name,
+        continuous_update=False,
+        style={"description_width": "5em"},
+        layout=widgets.Layout(width="22em"),
+        **options,
+    )
+    slider.add_class(f"pullin-{name}")
+    return slider
+
+
+def model_sliders(params: Params, ranges: dict | None) -> dict:
+    """A slider for each model parameter of ``MODEL_RANGES`` (``ranges`` overrides spans)."""
+    spans = {**MODEL_RANGES, **(ranges or {})}
+    return {n: slider(n, getattr(params, n), *spans[n]) for n in MODEL_RANGES}
+
+
+def canvas_figure(figsize: tuple[float, float], ncols: int = 1):
+    """A matplotlib figure on an ipympl canvas (a widget), in the project's style."""
+    with warnings.catch_warnings():  # ipympl 0.10 passes traitlets an argument it deprecates
+        warnings.filterwarnings(
+            "ignore", r"Passing unrecognized arguments to super\(Toolbar\)", DeprecationWarning
+        )
+        fig = Figure(figsize=figsize, dpi=STYLE["figure.dpi"], layout="constrained")
+        canvas = Canvas(fig)
+        FigureManager(canvas, 0)
+    canvas.header_visible = False
+    canvas.toolbar_position = "left"
+    axes = [fig.add_subplot(1, ncols, k + 1) for k in range(ncols)]
+    return fig, canvas, axes
+
+
+class Explorer:
+    """The frame of an explorer: controls, a canvas, a status line and the redraw cycle.
+
+    Subclasses implement ``draw() -> str`` (compute, update the artists, return the status
+    text). ``refresh()`` runs it now; a control change runs it debounced. ``redraw_seconds`` is
+    the cost of the last redraw, ``redraws`` counts them."""
+
+    def __init__(self, controls: dict, figsize, *, ncols: int = 1, extra=(), delay=None) -> None:
+        self.controls = controls
+        self.figure, self.canvas, self.axes = canvas_figure(figsize, ncols)
+        self.status = widgets.HTML()
+        self.status.add_class("pullin-status")
+        self.redraws = 0
+        self.redraw_seconds = math.nan
+        self.error: str | None = None
+        delay = DEBOUNCE_SECONDS if delay is None else delay
+        self.debouncer = Debouncer(self.refresh, delay, self._show_error)
+        for control in controls.values():
+            control.observe(self.debouncer, names="value")
+        rows = list(controls.values()) + list(extra)
+        panel = widgets.GridBox(
+            rows, layout=widgets.Layout(grid_template_columns="repeat(3, 23em)")
+        )
+        self.widget = widgets.VBox([panel, self.canvas, self.status])
+
+    def _repr_mimebundle_(self, **kwargs):
+        return self.widget._repr_mimebundle_(**kwargs)
+
+    def value(self, name: str):
+        return self.controls[name].value
+
+    @property
+    def params(self) -> Params:
+        """The model parameters the sliders show."""
+        return Params(**{name: self.value(name) for name in MODEL_RANGES})
+
+    def draw(self) -> str:
+        raise NotImplementedError
+
+    def refresh(self) -> None:
+        """Recompute and redraw now; a ValueError or OrbitNotFound (parameters the model
+        rejects) is shown in the status line instead of the plot."""
+        start = time.perf_counter()
+        try:
+            text = self.draw()
+            self.error = None
+        except (ValueError, OrbitNotFound) as err:
+            self._show_error(err)
+            return
+        self.canvas.draw_idle()
+        self.redraws += 1
+        self.redraw_seconds = time.perf_counter() - start
+        self.status.value = f"{text} <span style='color:#777'>· redraw #{self.redraws}: " + (
+            f"{self.redraw_seconds:.2f} s</span>"
+        )
+
+    def _show_error(self, err: BaseException) -> None:
+        self.error = f"{type(err).__name__}: {err}"
+        self.status.value = f"<b style='color:#b00'>{html.escape(self.error)}</b>"
+
+
+def orbit_marker(orbit: PeriodicOrbit) -> dict:
+    if orbit.stable:
+        return {"marker": "o", "mfc": "k", "mec": "w", "ms": 6}
+    return {"marker": "x", "mec": "k", "ms": 6, "mew": 1.5}
