@@ -11,19 +11,26 @@ UV_VERSION := 0.13.15
 
 # numba compiles once and caches in the project, not in site-packages
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
+export PULLIN_CACHE_DIR ?= $(CURDIR)/build/cache
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
 # the notebooks, one per paper section, run by papermill from params/$(PROFILE)/
 PROFILE ?= paper
+PROFILES := $(notdir $(wildcard params/*))
+ifeq ($(filter $(PROFILE),$(PROFILES)),)
+$(error PROFILE=$(PROFILE) is unknown: the profiles are the folders of params/: $(PROFILES))
+endif
 NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
 EXECUTED := $(NOTEBOOKS:%=build/executed/$(PROFILE)/%.ipynb)
-PACKAGE := $(wildcard src/pullin/*.py)
+# content stamps, rewritten (while make reads this file) only when what a notebook depends on
+# changed: its source, its params file, the package modules it imports, the lock
+$(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE))
 
-.PHONY: help env browser test figures sync lab bench lint lock clean
+.PHONY: help env browser test figures reproduce profile sync lab bench lint lock clean
 
 help: ## list the targets
-	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk -F':.*?## ' '{printf "  make %-8s %s\n", $$1, $$2}'
+	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk -F':.*?## ' '{printf "  make %-10s %s\n", $$1, $$2}'
 
 env: $(STAMP) ## create .venv from environment.lock (hash-checked) and install pullin; redone when the lock changes
 
@@ -33,36 +40,44 @@ $(STAMP): environment.lock pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps -r environment.lock
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	$(PY) -m ipykernel install --sys-prefix --name pullin --display-name "Python (pullin)" >/dev/null
+	$(PY) -m pullin.paper.lab settings
 	$(PY) -c "import numba, numpy, pullin; print('env ok: numba', numba.__version__, 'numpy', numpy.__version__)"
 	touch $@
 
 test: env browser ## run the test suite (small grids; builds the env, installs chromium if missing)
 	$(PY) -m pytest
 
-# the end-to-end test drives Debian's chromium (playwright from the lock downloads no browser)
-browser: ## install Debian's chromium for the browser test if it is missing (apt-get; root or sudo)
+# the end-to-end tests drive Debian's chromium (playwright from the lock downloads no browser)
+browser: ## install Debian's chromium for the browser tests if it is missing (apt-get; root or sudo)
 	@command -v chromium >/dev/null || { \
 	  if [ "$$(id -u)" = 0 ]; then sudo=; else sudo=sudo; fi; \
 	  echo "installing Debian's chromium (apt-get)"; \
 	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq chromium >/dev/null; }
 	@chromium --version 2>/dev/null
 
-figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), build/figures/quick/ (PROFILE=quick)
+figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), build/figures/<profile>/ (other profiles)
 	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"
 
-# a notebook reruns when it, its parameters or the package change; the executed copy appears
-# only when the whole run succeeded, so an interrupted `make figures` resumes at that notebook
-build/executed/$(PROFILE)/%.ipynb: notebooks/%.py params/$(PROFILE)/%.yaml $(PACKAGE) $(STAMP)
-	$(PY) -m pullin.pipeline $< --profile $(PROFILE)
+# a notebook reruns when its content stamp changed; the executed copy appears only when the
+# whole run succeeded, so an interrupted `make figures` resumes at that notebook
+build/executed/$(PROFILE)/%.ipynb: build/stamps/$(PROFILE)/%.digest | $(STAMP)
+	$(PY) -m pullin.paper.pipeline notebooks/$*.py --profile $(PROFILE)
 
-sync: env ## pair notebooks/*.py with .ipynb for JupyterLab (jupytext; .ipynb is not committed)
+reproduce: env ## rerun the paper profile from scratch in a temporary directory and compare every file with figures/ (sha256)
+	@tmp=$$(mktemp -d); echo "reproducing into $$tmp"; \
+	$(PY) -m pullin.paper.pipeline --reproduce $$tmp --profile $(PROFILE)
+
+profile: ## the slowest cells of each executed notebook of PROFILE (from papermill's cell timings)
+	@$(PY) -c "import sys; from pullin.paper.pipeline import timing_table; [print(timing_table(p)) for p in sys.argv[1:]]" $(wildcard build/executed/$(PROFILE)/[0-9]*.ipynb)
+
+sync: env ## pair notebooks/*.py with .ipynb for JupyterLab (jupytext; make sees no change)
 	$(VENV)/bin/jupytext --sync notebooks/[0-9][0-9]_*.py
 
-lab: sync ## start JupyterLab on the notebooks with the project's environment
-	$(VENV)/bin/jupyter lab --notebook-dir=notebooks
+lab: sync ## start JupyterLab on the notebooks (kernel "Python (pullin)"; works as root)
+	$(PY) -m pullin.paper.lab start
 
-bench: env ## time scan against a plain numba RK4 loop and scipy solve_ivp (ratios, one run)
-	$(PY) -m pullin.bench
+bench: env ## time scan against a parallel numba RK4 loop and scipy solve_ivp (ratios, one run)
+	$(PY) -m pullin.paper.bench
 
 lint: env ## ruff check and format check
 	$(VENV)/bin/ruff check src tests notebooks

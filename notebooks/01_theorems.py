@@ -54,7 +54,6 @@ import math
 
 import numpy as np
 
-import pullin
 from pullin import Params
 from pullin.bounds import Verdict
 from pullin.paper import figures_bounds as figures
@@ -84,7 +83,7 @@ out = Outputs(
     figures=["theorem21_verdicts", "free_period_lemma", "pull_in_lemma"],
     tables=["theorem21_checks", "free_period_lemma", "pull_in_lemma"],
 )
-print("pullin", pullin.__version__, "| params:", cfg.params_file or "defaults (quick profile)")
+print("params:", cfg.params_file or "defaults (the quick profile)")
 
 # %% [markdown]
 # ## Theorem 2.1 on three restoring forces

@@ -22,7 +22,7 @@
 #
 # * **c_fold**: the saddle-node (fold) of P^n in c, where the stable nT orbit and its unstable
 #   partner meet: pseudo-arclength continuation of the c = 0 elliptic orbit in c, refined on the
-#   augmented system {P^n(z) = z, det(DP^n - I) = 0} (`pullin.orbits.critical_damping`);
+#   augmented system {P^n(z) = z, det(DP^n - I) = 0} (`pullin.critical_damping`);
 # * **c_procedure**: the paper's procedure as we read it: raise c step by step and watch whether
 #   a trajectory started at the c = 0 nT point still settles on the nT attractor
 #   (`pullin.orbits.procedure_damping`).
@@ -30,60 +30,54 @@
 # Then: every fold confirmed by direct simulation just below and above it; the paper's claim
 # that the period is inversely proportional to c*; bifurcation diagrams against c; fold curves
 # c*(omega) of the 3T and 4T families; and the end of the 3T orbit near omega = 1.38.
+#
+# The defaults below are the quick profile; `make figures` runs the paper profile.
 
 # %% tags=["parameters"]
 params_file: str = ""  # YAML file papermill ran this notebook from ("" when run by hand)
 figure_dir: str = "../build/figures/interactive"  # where figures and tables are written
-interactive: bool = True  # run the explorer cell at the end (false in every params file)
+interactive: bool = True  # run the explorer cell at the end (the pipeline sets it false)
 alpha: float = 0.5  # graphene nonlinearity (section 4)
 Vd: float = 0.01  # DC voltage (section 4)
 f: float = 0.3  # AC amplitude (section 4)
 steps_per_period: int = 128  # integration steps per forcing period
-table: list[str] = ["1.21:3", "1.21:4", "1.21:7", "1.21:10", "1.3:3"]  # omega:period rows
-procedure_ratio: float = 1.03  # ratio between successive dampings of the procedure
-procedure_from: float = 0.2  # first damping of the procedure, as a fraction of c_fold
+table: list[str] = ["1.21:3", "1.3:3"]  # omega:period rows of the paper's table
+procedure_ratio: float = 1.25  # ratio between successive dampings of the procedure
+procedure_from: float = 0.3  # first damping of the procedure, as a fraction of c_fold
 procedure_horizon: int = 2000  # periods of the finite-horizon reading of the procedure
-confirm_margin: float = 0.02  # relative distance below and above c_fold of the checks
-confirm_periods: int = 400_000  # most periods of the direct simulations at the fold
-period_max: int = 20  # largest n of the c* against n study
-fold_omegas: int = 19  # the largest omega step of the fold curves is 0.18 / fold_omegas
-branch_max_step: float = 0.02  # largest arclength step of the drawn branches
+confirm_margin: float = 0.05  # relative distance below and above c_fold of the checks
+confirm_periods: int = 20000  # most periods of the direct simulations at the fold
+study_omega: float = 1.21  # forcing frequency of the c* against n study and the fold curves
+period_max: int = 5  # largest n of the c* against n study
+fold_range: list[float] = [1.2, 1.38]  # the fold curves are followed over this omega range
+fold_omegas: int = 7  # the largest omega step of the fold curves is their range / fold_omegas
+branch_max_step: float = 0.1  # largest arclength step of the drawn branches
+end_omega_max: float = 1.45  # the 3T orbit is continued in omega up to here
 
 # %%
-import math
-
-import matplotlib.pyplot as plt
 import numpy as np
 
-from pullin import Params, stroboscopic_map
-from pullin.notebook import Outputs, check_parameters
-from pullin.orbits import (
-    OrbitNotFound,
-    continue_orbit,
-    critical_damping,
-    find_orbit,
-    fold_curve,
-    locate_fold,
-    procedure_damping,
-    symmetric_orbits,
-)
-from pullin.plotting import apply_style
+from pullin import Params, central_orbit, continue_orbit, critical_damping, symmetric_orbits
+from pullin.orbits import damping_threshold, damping_vs_period, fold_curve
+from pullin.paper import figures_damping as figures
+from pullin.paper.notebook import Outputs, check_parameters
+from pullin.paper.plotting import apply_style
 
 cfg = check_parameters(
     globals(),
     ranges={
-        "alpha": (0.0, 50.0),
-        "Vd": (-10.0, 10.0),
-        "f": (-10.0, 10.0),
-        "steps_per_period": (16, 4096),
         "procedure_ratio": (1.001, 3.0),
         "procedure_from": (1e-3, 0.99),
         "confirm_margin": (1e-4, 0.5),
         "confirm_periods": (10, 10**7),
+        "study_omega": (0.05, 20.0),
         "period_max": (3, 60),
+        "fold_range": (0.05, 20.0),
         "fold_omegas": (2, 1000),
         "branch_max_step": (1e-4, 1.0),
+        "end_omega_max": (0.05, 20.0),
     },
+    intervals=("fold_range",),
 )
 apply_style()
 out = Outputs(
@@ -100,13 +94,8 @@ def section4(omega, c=0.0):
 
 
 # the table printed in section 4 of the paper: (omega, period) -> c*
-PAPER = {
-    (1.21, 3): 1.15e-2,
-    (1.21, 4): 7.75e-5,
-    (1.21, 7): 1.5e-5,
-    (1.21, 10): 6.8e-6,
-    (1.3, 3): 6.3e-3,
-}
+PAPER = {(1.21, 3): 1.15e-2, (1.21, 4): 7.75e-5, (1.21, 7): 1.5e-5, (1.21, 10): 6.8e-6}
+PAPER[1.3, 3] = 6.3e-3
 
 # %% [markdown]
 # ## The nT orbits at c = 0
@@ -118,35 +107,24 @@ PAPER = {
 # in the window; its partner is the hyperbolic orbit it meets at the fold.
 
 # %%
-rows_wanted = []
-for entry in cfg.table:
-    omega_text, _, n_text = entry.partition(":")
-    key = (float(omega_text), int(n_text))
-    if key not in PAPER:
-        raise ValueError(f"{cfg.params_file}: table entry {entry!r} is not in the paper's table")
-    rows_wanted.append(key)
+wanted = [(float(w), int(n)) for w, _, n in (e.partition(":") for e in cfg.table)]
+cfg.premise(all(k in PAPER for k in wanted), f"table = {cfg.table} has rows the paper lacks")
 families = {}
-for omega, n in sorted(set(rows_wanted) | {(1.21, 3), (1.21, 4)}):
-    elliptic = [o for o in symmetric_orbits(section4(omega), n, steps_per_period=N) if o.stable]
-    families[omega, n] = elliptic
-    print(
-        f"omega = {omega}, {n}T: elliptic symmetric orbits at",
-        [
-            tuple(float(u) for u in np.round(o.points[np.argmin(np.abs(o.points[:, 1]))], 4))
-            for o in elliptic
-        ],
-    )
+for omega, n in sorted(set(wanted) | {(cfg.study_omega, 3), (cfg.study_omega, 4)}):
+    found = symmetric_orbits(section4(omega), n, steps_per_period=N)
+    families[omega, n] = [o for o in found if o.stable]
+    print(f"omega = {omega}, {n}T: elliptic at", [np.round(o.on_axis(), 4).tolist() for o in families[omega, n]])
 assert all(len(v) == 1 for v in families.values()), "the table's orbit is not unique"
 
 # %% [markdown]
 # ## c_fold and c_procedure, against the paper
 #
-# For each row: c_fold (and again with twice the steps per period), c_procedure on a fixed
-# logarithmic grid of dampings (ratio `procedure_ratio`), and the fold confirmed by direct
-# simulation at (1 -+ `confirm_margin`) c_fold: below, a trajectory started 1e-6 off the stable
-# orbit comes at least twice closer within H = min(`confirm_periods`, 30/(c T)) periods (near a
-# fold one multiplier is close to 1, so convergence is slow); above, Newton finds no nT orbit
-# near the fold point and the trajectory from it drifts away.
+# For each row (`damping_threshold`): c_fold (and again with twice the steps per period),
+# c_procedure on a fixed logarithmic grid of dampings (ratio `procedure_ratio`), and the fold
+# confirmed by direct simulation at (1 -+ `confirm_margin`) c_fold: below, a trajectory started
+# 1e-6 off the stable orbit comes at least twice closer within H = min(`confirm_periods`,
+# 30/(c T)) periods (near a fold one multiplier is close to 1, so convergence is slow); above,
+# Newton finds no nT orbit near the fold point and the trajectory from it drifts away.
 #
 # The procedure: at each damping the stable orbit and its unstable partner (the c = 0
 # hyperbolic orbit on which the branch through the fold returns) are followed by Newton, and a
@@ -154,91 +132,36 @@ assert all(len(v) == 1 for v in families.values()), "the table's orbit is not un
 # of the node-saddle distance around the node (`procedure_damping`).
 
 # %%
-rows = []
-branches = {}
-for omega, n in rows_wanted:
-    (orbit,) = families[omega, n]
-    fold = critical_damping(section4(omega), n, orbit.points[0], steps_per_period=N)
-    fine = locate_fold(section4(omega), n, "c", fold.point, fold.value, steps_per_period=2 * N)
-    # dampings on a fixed logarithmic grid (not tied to the fold): 10^(k / per_decade)
-    per_decade = 1 / math.log10(cfg.procedure_ratio)
-    k = np.arange(
-        math.floor(per_decade * math.log10(cfg.procedure_from * fold.value)),
-        math.ceil(per_decade * math.log10(1.5 * fold.value)) + 1,
-    )
-    c_values = 10 ** (k / per_decade)
-    # the unstable partner: where the branch through the fold returns to c = 0
-    branch = continue_orbit(orbit, "c", 1.0, max_step=cfg.branch_max_step)
-    branches[omega, n] = branch
-    assert branch.end == "parameter range" and branch.values[-1] == 0
-    partner = find_orbit(section4(omega), n, branch.points[-1], steps_per_period=N)
-    procedure = procedure_damping(orbit, partner, c_values)
-    finite = procedure_damping(orbit, partner, c_values, horizon=cfg.procedure_horizon)
-    # stricter: converged to 1e-3 of the node while area contracts by e^-30 (as one would
-    # judge by eye that the orbit "settled"); near the fold convergence is slow
-    strict = procedure_damping(
-        orbit, partner, c_values, radius=1e-3, contraction=30, max_periods=cfg.confirm_periods
-    )
-    # direct simulation just below the fold: the stable orbit exists and attracts
-    below = section4(omega, (1 - cfg.confirm_margin) * fold.value)
-    stable = find_orbit(below, n, fold.point, steps_per_period=N)
-    if not stable.stable:  # Newton from the fold point may land on the saddle
-        stable = find_orbit(below, n, 2 * orbit.points[0] - fold.point, steps_per_period=N)
-    # long enough for phase-space area to contract by e^-30 (capped by confirm_periods)
-    H = n * math.ceil(min(cfg.confirm_periods, 30 / (below.c * below.period)) / n)
-    # 1e-6 off: near the fold the saddle, and with it the basin's edge, is close
-    start = stable.points[0] + 1e-6
-    xs, vs, _ = stroboscopic_map(below, start[0], start[1], H)
-    distance = np.hypot(xs - stable.points[0][0], vs - stable.points[0][1])
-    attracts = bool(distance < 0.5 * math.hypot(1e-6, 1e-6))
-    # just above: no nT orbit near the fold, and the trajectory from the fold point leaves
-    above = section4(omega, (1 + cfg.confirm_margin) * fold.value)
-    try:
-        find_orbit(above, n, fold.point, steps_per_period=N)
-        gone = False
-    except OrbitNotFound:
-        gone = True
-    xa, va, _ = stroboscopic_map(above, fold.point[0], fold.point[1], H)
-    leaves = float(np.hypot(xa - fold.point[0], va - fold.point[1]))
-    rows.append(
-        dict(
-            omega=omega,
-            period=n,
-            c_paper=PAPER[omega, n],
-            c_fold=fold.value,
-            c_procedure=procedure.threshold,
-            c_procedure_finite_horizon=finite.threshold,
-            procedure_horizon=cfg.procedure_horizon,
-            c_procedure_strict=strict.threshold,
-            strict_periods_max=int(strict.periods.max()),
-            c_fold_2N=fine.value,
-            fold_x=fold.point[0],
-            fold_v=fold.point[1],
-            fold_residual=fold.residual,
-            procedure_ratio=cfg.procedure_ratio,
-            confirm_periods=H,
-            below_attracts=int(attracts and stable.stable),
-            above_no_orbit=int(gone),
-            above_distance_after=leaves,
-        )
-    )
-
-table = {k: [r[k] for r in rows] for k in rows[0]}
-out.table(
-    "damping_thresholds",
-    {k: table[k] for k in ("omega", "period", "c_paper", "c_fold", "c_procedure")},
-)
-out.table("damping_threshold_checks", table)
-for r in rows:
+options = dict(ratio=cfg.procedure_ratio, start=cfg.procedure_from, horizon=cfg.procedure_horizon)
+options |= dict(margin=cfg.confirm_margin, max_periods=cfg.confirm_periods)
+rows = {
+    key: damping_threshold(families[key][0], branch_max_step=cfg.branch_max_step, **options)
+    for key in wanted
+}
+checks = {k: [] for k in ("omega", "period", "c_paper", "c_fold", "c_procedure")}
+checks |= {k: [] for k in ("c_procedure_finite_horizon", "procedure_horizon", "c_procedure_strict")}
+checks |= {k: [] for k in ("strict_periods_max", "c_fold_2N", "fold_x", "fold_v", "fold_residual")}
+checks |= {k: [] for k in ("procedure_ratio", "confirm_periods", "below_attracts", "above_no_orbit")}
+checks["above_distance_after"] = []
+for (omega, n), r in rows.items():
+    values = (omega, n, PAPER[omega, n], r.fold.value, r.procedure.threshold)
+    values += (r.finite.threshold, r.horizon, r.strict.threshold, int(r.strict.periods.max()))
+    values += (r.fold_fine.value, *r.fold.point, r.fold.residual, cfg.procedure_ratio)
+    values += (r.check.periods, int(r.check.below_attracts), int(r.check.above_no_orbit))
+    values += (r.check.above_distance,)
+    for key, value in zip(checks, values, strict=True):
+        checks[key].append(value)
     print(
-        f"omega = {r['omega']:<5} {r['period']:>2}T  paper {r['c_paper']:.3g}"
-        f"  fold {r['c_fold']:.4g}  procedure {r['c_procedure']:.4g}"
-        f"  fold/paper {r['c_fold'] / r['c_paper']:.2f}"
-        f"  procedure/paper {r['c_procedure'] / r['c_paper']:.2f}"
+        f"omega = {omega:<5} {n:>2}T  paper {PAPER[omega, n]:.3g}  fold {r.fold.value:.4g}  "
+        f"procedure {r.procedure.threshold:.4g}  paper/fold {PAPER[omega, n] / r.fold.value:.2f}"
+        f"  paper/procedure {PAPER[omega, n] / r.procedure.threshold:.2f}"
     )
-assert all(r["below_attracts"] and r["above_no_orbit"] for r in rows), "a fold was not confirmed"
-assert all(abs(r["c_fold_2N"] / r["c_fold"] - 1) < 1e-3 for r in rows), "c_fold depends on the step"
-assert all(r["c_procedure"] <= r["c_fold"] * cfg.procedure_ratio for r in rows)
+out.table("damping_thresholds", {k: checks[k] for k in list(checks)[:5]})
+out.table("damping_threshold_checks", checks)
+assert all(r.check.confirmed for r in rows.values()), "a fold was not confirmed"
+assert all(abs(r.fold_fine.value / r.fold.value - 1) < 1e-3 for r in rows.values())
+assert all(r.procedure.threshold <= r.fold.value * cfg.procedure_ratio for r in rows.values())
+out.figure(figures.damping_bifurcation(rows, PAPER), "damping_bifurcation")
 
 # %% [markdown]
 # **Which definition gives which number.** Every paper value lies below our fold, by a factor
@@ -251,89 +174,37 @@ assert all(r["c_procedure"] <= r["c_fold"] * cfg.procedure_ratio for r in rows)
 # 1e-3 of the orbit while phase-space area contracts by e^-30, as one judges "settled" by eye,
 # column `c_procedure_strict`) it also gives the paper's 4T value (2 %), because near a fold the
 # convergence is slow. For 7T and 10T the c = 0 point stays in the basin almost up to the fold
-# under either reading, and we cannot reproduce the paper's values (1.43x and 1.37x ours): the
-# paper does not say from which point, for how long or with which integrator it simulated; an
-# integrator that is not conformally symplectic (RK4, for instance) adds numerical damping that
-# would lower the thresholds of these long orbits most. That remains a conjecture here.
-
-# %%
-fig, axes = plt.subplots(1, len(branches), figsize=(3.0 * len(branches), 3.0))
-for ax, ((omega, n), branch) in zip(axes, branches.items(), strict=True):
-    stable = np.array([k.name in ("ELLIPTIC", "STABLE_FOCUS", "STABLE_NODE") for k in branch.kinds])
-    x = branch.points[:, 0]
-    ax.plot(branch.values, x, "-", color="0.6", lw=0.8)
-    ax.plot(branch.values[stable], x[stable], "o", ms=2.5, color="#2a6f97", label="stable")
-    ax.plot(branch.values[~stable], x[~stable], "x", ms=3, color="#c0392b", label="unstable")
-    for fold in branch.folds:
-        ax.plot(fold.value, fold.point[0], "ko", ms=4)
-    r = next(r for r in rows if (r["omega"], r["period"]) == (omega, n))
-    ax.axvline(r["c_paper"], color="k", ls=":", lw=0.8, label="paper c*")
-    if math.isfinite(r["c_procedure"]):
-        ax.axvline(r["c_procedure"], color="#937860", ls="-.", lw=0.8, label="procedure")
-    ax.set_xlim(0, 1.15 * r["c_fold"])
-    ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
-    ax.set_title(rf"{n}T, $\omega$ = {omega}", fontsize=8)
-    ax.set_xlabel("c")
-axes[0].set_ylabel("x of the orbit's first section point")
-axes[-1].legend(fontsize=6)
-fig.tight_layout()
-out.figure(fig, "damping_bifurcation")
+# under either reading, and we cannot reproduce the paper's values: paper/ours = 0.67 (fold and
+# procedure) to 0.70 (strict) for 7T, and 0.73 for 10T (the ratios printed above, from the
+# committed table). The paper does not say from which point, for how
+# long or with which integrator it simulated; an integrator that is not conformally symplectic
+# (RK4, for instance) adds numerical damping that would lower the thresholds of these long
+# orbits most. That remains a conjecture here.
 
 # %% [markdown]
 # ## Is the period inversely proportional to c*?
 #
 # The paper says so from four points. We compute c_fold for every elliptic symmetric nT orbit
-# at omega = 1.21 for n = 3 .. `period_max` and fit both a power law c* ~ n^b (the claim is
-# b = -1) and an exponential c* ~ exp(-k n).
+# at omega = `study_omega` for n = 3 .. `period_max` and fit both a power law c* ~ n^b (the claim
+# is b = -1) and an exponential c* ~ exp(-k n) (`damping_vs_period`).
 
 # %%
-study = []
-for n in range(3, cfg.period_max + 1):
-    for orbit in (o for o in symmetric_orbits(section4(1.21), n, steps_per_period=N) if o.stable):
-        try:
-            fold = critical_damping(section4(1.21), n, orbit.points[0], steps_per_period=N)
-        except OrbitNotFound:
-            continue
-        rotation = abs(np.angle(orbit.multipliers[0])) / (2 * math.pi)
-        study.append((n, fold.value, orbit.points[0][0], orbit.points[0][1], rotation))
-study = np.array(study)
-ns, cs = study[:, 0], study[:, 1]
-slope, intercept = np.polyfit(np.log(ns), np.log(cs), 1)
-k_exp, b_exp = np.polyfit(ns, np.log(cs), 1)
-resid_pow = np.std(np.log(cs) - (slope * np.log(ns) + intercept))
-resid_exp = np.std(np.log(cs) - (k_exp * ns + b_exp))
+study = damping_vs_period(section4(cfg.study_omega), cfg.period_max, steps_per_period=N)
 print(
-    f"{len(study)} families; power law: slope {slope:.2f} (claim -1), rms log residual "
-    f"{resid_pow:.2f}; exponential: rate {k_exp:.3f} per period, rms {resid_exp:.2f}"
+    f"{study.periods.size} families; power law: slope {study.slope:.2f} (claim -1), rms log "
+    f"residual {study.power_rms:.2f}; exponential: rate {study.rate:.3f}, rms {study.exponential_rms:.2f}"
 )
 out.table(
     "damping_vs_period",
     {
-        "period": ns.astype(int),
-        "c_fold": cs,
-        "x": study[:, 2],
-        "v": study[:, 3],
-        "floquet_rotation": study[:, 4],
+        "period": study.periods,
+        "c_fold": study.c_fold,
+        "x": study.points[:, 0],
+        "v": study.points[:, 1],
+        "floquet_rotation": study.rotation,
     },
 )
-
-# %%
-fig, ax = plt.subplots(figsize=(5, 3.4))
-ax.loglog(
-    ns, cs, "o", ms=4, label=r"$c_{fold}$, every elliptic symmetric nT orbit ($\omega$ = 1.21)"
-)
-nn = np.linspace(ns.min(), ns.max(), 100)
-ax.loglog(nn, np.exp(intercept) * nn**slope, "-", lw=1, label=f"power law, slope {slope:.2f}")
-ax.loglog(nn, np.exp(b_exp + k_exp * nn), "--", lw=1, label=f"exp({k_exp:.2f} n)")
-c0 = cs[ns == 3].max()
-ax.loglog(nn, c0 * 3 / nn, ":", color="k", lw=1, label="c* ~ 1/n (the claim)")
-paper_n = [n for (w, n) in PAPER if w == 1.21]
-ax.loglog(paper_n, [PAPER[1.21, n] for n in paper_n], "kx", label="paper")
-ax.set_xlabel("period n (in T)")
-ax.set_ylabel("c*")
-ax.legend(fontsize=6)
-fig.tight_layout()
-out.figure(fig, "damping_vs_period")
+out.figure(figures.damping_vs_period(study, PAPER, cfg.study_omega), "damping_vs_period")
 
 # %% [markdown]
 # The claim fails. Across the elliptic symmetric orbits of periods 3-20 at omega = 1.21,
@@ -345,76 +216,39 @@ out.figure(fig, "damping_vs_period")
 # %% [markdown]
 # ## Fold curves c*(omega), and the end of the 3T orbit
 #
-# The fold is followed in omega from its value at omega = 1.21 (Newton on the augmented system
-# at each omega, from the previous fold): the damping above which the 3T or 4T orbit is gone, as
-# a function of the forcing frequency. Separately, the conservative 3T orbit is continued in
-# omega at c = 0 to see where and how it ends.
+# The fold is followed in omega from its value at omega = `study_omega` over `fold_range`
+# (Newton on the augmented system at each omega, from the previous fold, `fold_curve`): the
+# damping above which the 3T or 4T orbit is gone, as a function of the forcing frequency.
+# Separately, the conservative 3T orbit is continued in omega at c = 0 to see where and how it
+# ends.
 
 # %%
-curves = []
+curves, table = {}, []
+step = round(cfg.fold_range[1] - cfg.fold_range[0], 12) / cfg.fold_omegas
 for n in (3, 4):
-    (orbit,) = families[1.21, n]
-    start = critical_damping(section4(1.21), n, orbit.points[0], steps_per_period=N)
-    for stop in (1.2, 1.38):
-        omegas, folds = fold_curve(start, stop, step=0.18 / cfg.fold_omegas)
-        for w, fd in zip(omegas, folds, strict=True):
-            curves.append((n, w, fd.value, fd.point[0], fd.point[1]))
-curves = np.unique(np.array(curves), axis=0)  # omega = 1.21 is in both directions
+    (orbit,) = families[cfg.study_omega, n]
+    start = critical_damping(section4(cfg.study_omega), n, orbit.points[0], steps_per_period=N)
+    for stop in cfg.fold_range:
+        omegas, folds = fold_curve(start, stop, step=step)
+        table += [(n, w, fd.value, *fd.point) for w, fd in zip(omegas, folds, strict=True)]
+table = np.unique(np.array(table), axis=0)  # omega = study_omega is in both directions
 for n in (3, 4):
-    w = curves[curves[:, 0] == n, 1]
-    print(f"{n}T fold followed over omega in [{w.min():.4f}, {w.max():.4f}]")
-out.table(
-    "fold_curves",
-    {
-        "period": curves[:, 0].astype(int),
-        "omega": curves[:, 1],
-        "c_fold": curves[:, 2],
-        "x": curves[:, 3],
-        "v": curves[:, 4],
-    },
-)
-
-(orbit3,) = families[1.21, 3]
-branch3 = continue_orbit(orbit3, "omega", 1.45, max_step=0.05, bounds=(1.2, 1.45))
+    sel = table[:, 0] == n
+    curves[n] = (table[sel, 1], table[sel, 2])
+    print(f"{n}T fold followed over omega in [{table[sel, 1].min():.4f}, {table[sel, 1].max():.4f}]")
+columns = ("period", "omega", "c_fold", "x", "v")
+out.table("fold_curves", {k: table[:, i].astype(int) if k == "period" else table[:, i] for i, k in enumerate(columns)})
+(orbit3,) = families[cfg.study_omega, 3]
+branch3 = continue_orbit(orbit3, "omega", cfg.end_omega_max, max_step=0.05, bounds=(1.2, cfg.end_omega_max))
 end3 = branch3.folds[0]
-centre = find_orbit(section4(end3.value), 1, (0.03, 0.0), steps_per_period=N)
-rotation = abs(np.angle(centre.multipliers[0])) / (2 * math.pi)
+centre = central_orbit(section4(end3.value), steps_per_period=N)
 print(
-    f"the 3T orbit ends at omega = {end3.value:.5f} at ({end3.point[0]:.5f}, {end3.point[1]:.1e}),"
-    f" on the central T orbit ({centre.points[0][0]:.5f}, {centre.points[0][1]:.1e}) whose "
-    f"rotation number there is {rotation:.6f} (1/3 = {1 / 3:.6f})"
+    f"the 3T orbit ends at omega = {end3.value:.5f} at {np.round(end3.point, 5).tolist()}, on the "
+    f"central T orbit {np.round(centre.points[0], 5).tolist()} whose rotation number there is "
+    f"{centre.rotation:.6f} (1/3 = {1 / 3:.6f})"
 )
-assert abs(rotation - 1 / 3) < 1e-4 and np.hypot(*(end3.point - centre.points[0])) < 1e-3
-
-# %%
-fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9, 3.4))
-for n, style in ((3, "o-"), (4, "s-")):
-    sel = curves[:, 0] == n
-    ax.semilogy(curves[sel, 1], curves[sel, 2], style, ms=3, label=f"{n}T fold")
-for (omega, n), c in PAPER.items():
-    if n in (3, 4):
-        ax.semilogy([omega], [c], "kx")
-ax.semilogy([], [], "kx", label="paper c*")
-ax.set_xlabel(r"$\omega$")
-ax.set_ylabel("c* (the nT orbit exists below the curve)")
-ax.legend(fontsize=7)
-stable = np.array([k.name == "ELLIPTIC" for k in branch3.kinds])
-ax2.plot(
-    branch3.values[stable], branch3.points[stable, 0], "-", color="#2a6f97", label="3T elliptic"
-)
-ax2.plot(
-    branch3.values[~stable],
-    branch3.points[~stable, 0],
-    "--",
-    color="#c0392b",
-    label="3T hyperbolic",
-)
-ax2.plot([end3.value], [end3.point[0]], "ko", ms=4, label="meets the T orbit (1:3)")
-ax2.set_xlabel(r"$\omega$ (c = 0)")
-ax2.set_ylabel("x of the 3T point on v = 0")
-ax2.legend(fontsize=7)
-fig.tight_layout()
-out.figure(fig, "damping_fold_curves")
+assert abs(centre.rotation - 1 / 3) < 1e-4 and np.hypot(*(end3.point - centre.points[0])) < 1e-3
+out.figure(figures.damping_fold_curves(curves, PAPER, branch3, end3), "damping_fold_curves")
 
 # %% [markdown]
 # The 3T orbit does what section 4 says (its points move towards the origin as omega grows)
@@ -436,11 +270,11 @@ print("\n".join(manifest["files"]))
 # orbit (o) approach its saddle partner (x) and vanish at its c* (the overlay then says "none
 # found"), as in the table above.
 
-# %%
+# %% tags=["explorer"]
 if cfg.interactive:
     from IPython.display import display
 
     from pullin.widgets import SectionExplorer
 
-    explorer = SectionExplorer(section4(1.21), overlay=(3, 4), periods=300)
+    explorer = SectionExplorer(section4(cfg.study_omega), overlay=(3, 4), periods=300)
     display(explorer)

@@ -9,6 +9,9 @@ procedure_from: 0.2
 procedure_horizon: 2000
 confirm_margin: 0.02
 confirm_periods: 400000
+study_omega: 1.21
 period_max: 20
+fold_range: [1.2, 1.38]
 fold_omegas: 37
 branch_max_step: 0.02
+end_omega_max: 1.45

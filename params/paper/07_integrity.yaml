@@ -9,10 +9,12 @@ profile_grid: 80
 bounded_periods: 500
 basin_c: 0.001
 basin_periods: 4000
+atlas_omega_range: [1.1, 1.45]
+atlas_f_range: [0.05, 0.45]
 atlas_omegas: 16
 atlas_fs: 16
 atlas_grid: 50
 atlas_periods: 500
+steps_per_period: 128
 n_workers: 2
 scheduler_address: ""
-scaling_tiles: 16

@@ -9,6 +9,9 @@ procedure_from: 0.3
 procedure_horizon: 2000
 confirm_margin: 0.05
 confirm_periods: 20000
+study_omega: 1.21
 period_max: 5
+fold_range: [1.2, 1.38]
 fold_omegas: 7
 branch_max_step: 0.1
+end_omega_max: 1.45

@@ -9,10 +9,12 @@ profile_grid: 20
 bounded_periods: 100
 basin_c: 0.001
 basin_periods: 3000
+atlas_omega_range: [1.1, 1.45]
+atlas_f_range: [0.05, 0.45]
 atlas_omegas: 3
 atlas_fs: 3
 atlas_grid: 10
 atlas_periods: 40
+steps_per_period: 128
 n_workers: 2
 scheduler_address: ""
-scaling_tiles: 2

@@ -36,29 +36,70 @@ def _module_name(path: Path, package_dir: Path) -> str:
     return ".".join(parts)
 
 
-def imports(path: Path, package_dir: Path = PACKAGE_DIR) -> set[str]:
-    """The package modules that ``path`` imports, anywhere in it (lazy imports included)."""
-    tree = ast.parse(path.read_text(), filename=str(path))
-    name = _module_name(path, package_dir)
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+def _relative_target(node: ast.ImportFrom, package: str) -> str:
+    if not node.level:
+        return node.module or ""
+    base = package.split(".")
+    base = base[: len(base) - (node.level - 1)]
+    return ".".join([*base, node.module] if node.module else base)
+
+
+def provider(module: str, name: str, package_dir: Path = PACKAGE_DIR) -> str:
+    """The module that defines ``name`` imported from ``module``: a submodule of that name, or,
+    for a package whose __init__ re-exports it, the module it re-exports from (followed until
+    the definition), else ``module`` itself."""
+    path = module_file(module, package_dir)
+    if module_file(f"{module}.{name}", package_dir):
+        return f"{module}.{name}"
+    if path is None or path.name != "__init__.py":
+        return module
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.ImportFrom) and any(
+            (a.asname or a.name) == name for a in node.names
+        ):
+            target = _relative_target(node, module)
+            original = next(a.name for a in node.names if (a.asname or a.name) == name)
+            return provider(target, original, package_dir)
+    return module
+
+
+def _walk(tree: ast.AST):
+    """ast.walk, without the bodies of ``if TYPE_CHECKING:`` (imports for annotations only)."""
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        yield node
+        if isinstance(node, ast.If):
+            test = node.test
+            name = test.id if isinstance(test, ast.Name) else getattr(test, "attr", "")
+            if name == "TYPE_CHECKING":
+                todo.extend(node.orelse)
+                continue
+        todo.extend(ast.iter_child_nodes(node))
+
+
+def _resolve(tree: ast.AST, package: str, package_dir: Path) -> set[str]:
     found: set[str] = set()
-    for node in ast.walk(tree):
+    for node in _walk(tree):
         if isinstance(node, ast.Import):
             found.update(a.name for a in node.names if a.name.split(".")[0] == package_dir.name)
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[: len(base) - (node.level - 1)]
-                target = ".".join([*base, node.module] if node.module else base)
-            else:
-                target = node.module or ""
+            target = _relative_target(node, package)
             if target.split(".")[0] != package_dir.name:
                 continue
-            found.add(target)
-            for alias in node.names:  # "from . import bounds" names a submodule
-                if module_file(f"{target}.{alias.name}", package_dir):
-                    found.add(f"{target}.{alias.name}")
+            for alias in node.names:
+                found.add(provider(target, alias.name, package_dir))
     return found
+
+
+def imports(path: Path, package_dir: Path = PACKAGE_DIR) -> set[str]:
+    """The package modules that ``path`` imports, anywhere in it (lazy imports included); a
+    name imported from a package resolves to the module that defines it (re-exports in an
+    ``__init__`` are followed), so an import of ``scan`` depends on the integrator only."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    name = _module_name(path, package_dir)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    return _resolve(tree, package, package_dir)
 
 
 def closure(
@@ -89,18 +130,7 @@ def closure(
 
 def imports_in(source: str, package_dir: Path = PACKAGE_DIR) -> set[str]:
     """Package modules imported (absolutely) by code outside the package."""
-    tree = ast.parse(source)
-    found: set[str] = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            found.update(a.name for a in node.names if a.name.split(".")[0] == package_dir.name)
-        elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
-            if node.module.split(".")[0] == package_dir.name:
-                found.add(node.module)
-                for alias in node.names:
-                    if module_file(f"{node.module}.{alias.name}", package_dir):
-                        found.add(f"{node.module}.{alias.name}")
-    return found
+    return _resolve(ast.parse(source), package_dir.name, package_dir)
 
 
 def digest(paths: Iterable[Path], extra: Iterable[str] = ()) -> str:

@@ -21,6 +21,7 @@ from .schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int, tables
 PROGRESS_WORK = 2e9
 # wall time aimed at per kernel call: Ctrl-C (and the progress bar) land between calls
 CALL_SECONDS = 0.25
+FIRST_CHUNK_STEPS = 5e6  # trajectory-steps of the first kernel call (then CALL_SECONDS)
 FIRST_HOOK_CODE = 3  # fate codes a hook may set to end trajectories (below: Fate)
 
 
@@ -156,7 +157,8 @@ def run_ensemble(
     packed, model, packed_rule = tab.packed(), (params.alpha, params.cubic), rule.packed()
     state = EnsembleState(0, x, v, fate)
     done = lane_periods = 0
-    k = chunk or 1
+    # the first chunk from the work (about 10 ms), the next ones from the measured rate
+    k = chunk or max(1, int(FIRST_CHUNK_STEPS // (n * N)))
     if hook is not None:
         hook(state)
     with tqdm(total=periods, unit="period", disable=not show, desc=desc, leave=False) as bar:

@@ -8,11 +8,15 @@ import math
 import matplotlib.pyplot as plt
 import numpy as np
 
+from typing import TYPE_CHECKING
+
 from ..bounds import a_alpha, pull_in_sufficient_lambda, sknw19_lambda_squared
 from ..fates import Fate
-from ..graphene import AAlphaCheck, LemmaCheck, OperationalDiagram, SKNW19Check
-from ..theorems import FreePeriodCheck, PullInLemmaCheck, Theorem21Check
 from .plotting import FATE_COLORS
+
+if TYPE_CHECKING:
+    from ..graphene import AAlphaCheck, LemmaCheck, OperationalDiagram, SKNW19Check
+    from ..theorems import FreePeriodCheck, PullInLemmaCheck, Theorem21Check
 
 VERDICT_COLORS = {"EXISTS": "#c6e5c0", "NONE": "#f4c1b0", "INCONCLUSIVE": "#e6e6e6"}
 

@@ -8,10 +8,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import ListedColormap
 
-from ..basins import BasinResult
-from ..integrate.ensemble import SectionPoints
-from ..orbits.shooting import PeriodicOrbit
+from typing import TYPE_CHECKING
+
 from .plotting import BASIN_COLORS, basin_colors
+
+if TYPE_CHECKING:
+    from ..basins import BasinResult
+    from ..integrate.ensemble import SectionPoints
+    from ..orbits.shooting import PeriodicOrbit
 
 
 def pss_fig2(sections: dict[float, SectionPoints], centres, chains) -> plt.Figure:

@@ -1,0 +1,158 @@
+"""The figures of section 4's damping thresholds and of the integrity study (notebooks 06 and
+07), each from the result objects that compute them."""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..integrity import ErosionProfile
+    from ..orbits.continuation import Branch, Fold
+    from ..orbits.damping import DampingThreshold, PeriodStudy
+
+
+def damping_bifurcation(rows: dict[tuple[float, int], DampingThreshold], paper: dict):
+    """Per table row: the branch through the fold against c (stable o, unstable x), the fold,
+    the paper's c* and the procedure's threshold."""
+    fig, axes = plt.subplots(1, len(rows), figsize=(3.0 * len(rows), 3.0))
+    for ax, ((omega, n), row) in zip(np.atleast_1d(axes), rows.items(), strict=True):
+        branch = row.branch
+        stable, x = branch.stable, branch.points[:, 0]
+        ax.plot(branch.values, x, "-", color="0.6", lw=0.8)
+        ax.plot(branch.values[stable], x[stable], "o", ms=2.5, color="#2a6f97", label="stable")
+        ax.plot(branch.values[~stable], x[~stable], "x", ms=3, color="#c0392b", label="unstable")
+        for fold in branch.folds:
+            ax.plot(fold.value, fold.point[0], "ko", ms=4)
+        ax.axvline(paper[omega, n], color="k", ls=":", lw=0.8, label="paper c*")
+        if math.isfinite(row.procedure.threshold):
+            ax.axvline(row.procedure.threshold, color="#937860", ls="-.", lw=0.8, label="procedure")
+        ax.set_xlim(0, 1.15 * row.fold.value)
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+        ax.set_title(rf"{n}T, $\omega$ = {omega}", fontsize=8)
+        ax.set_xlabel("c")
+    axes = np.atleast_1d(axes)
+    axes[0].set_ylabel("x of the orbit's first section point")
+    axes[-1].legend(fontsize=6)
+    fig.tight_layout()
+    return fig
+
+
+def damping_vs_period(study: PeriodStudy, paper: dict, omega: float) -> plt.Figure:
+    """c* of every elliptic symmetric orbit against its period, both fits, the claim c* ~ 1/n
+    and the paper's points."""
+    ns, cs = study.periods, study.c_fold
+    fig, ax = plt.subplots(figsize=(5, 3.4))
+    ax.loglog(
+        ns,
+        cs,
+        "o",
+        ms=4,
+        label=rf"$c_{{fold}}$, every elliptic symmetric nT orbit ($\omega$ = {omega})",
+    )
+    nn = np.linspace(ns.min(), ns.max(), 100)
+    ax.loglog(
+        nn,
+        np.exp(study.intercept) * nn**study.slope,
+        "-",
+        lw=1,
+        label=f"power law, slope {study.slope:.2f}",
+    )
+    ax.loglog(nn, np.exp(study.offset + study.rate * nn), "--", lw=1, label=f"exp({study.rate:.2f} n)")
+    c0 = cs[ns == 3].max()
+    ax.loglog(nn, c0 * 3 / nn, ":", color="k", lw=1, label="c* ~ 1/n (the claim)")
+    paper_n = [n for (w, n) in paper if w == omega]
+    ax.loglog(paper_n, [paper[omega, n] for n in paper_n], "kx", label="paper")
+    ax.set_xlabel("period n (in T)")
+    ax.set_ylabel("c*")
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    return fig
+
+
+def damping_fold_curves(
+    curves: dict[int, tuple[np.ndarray, np.ndarray]], paper: dict, branch3: Branch, end3: Fold
+) -> plt.Figure:
+    """The folds c*(omega) of the 3T and 4T families, and the conservative 3T branch in omega
+    up to where it meets the central T orbit."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9, 3.4))
+    for n, style in ((3, "o-"), (4, "s-")):
+        omegas, c_fold = curves[n]
+        ax.semilogy(omegas, c_fold, style, ms=3, label=f"{n}T fold")
+    for (omega, n), c in paper.items():
+        if n in (3, 4):
+            ax.semilogy([omega], [c], "kx")
+    ax.semilogy([], [], "kx", label="paper c*")
+    ax.set_xlabel(r"$\omega$")
+    ax.set_ylabel("c* (the nT orbit exists below the curve)")
+    ax.legend(fontsize=7)
+    stable = branch3.stable
+    ax2.plot(
+        branch3.values[stable], branch3.points[stable, 0], "-", color="#2a6f97", label="3T elliptic"
+    )
+    ax2.plot(
+        branch3.values[~stable],
+        branch3.points[~stable, 0],
+        "--",
+        color="#c0392b",
+        label="3T hyperbolic",
+    )
+    ax2.plot([end3.value], [end3.point[0]], "ko", ms=4, label="meets the T orbit (1:3)")
+    ax2.set_xlabel(r"$\omega$ (c = 0)")
+    ax2.set_ylabel("x of the 3T point on v = 0")
+    ax2.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def integrity_erosion(profile: ErosionProfile, omegas, f_exist: float) -> plt.Figure:
+    """GIM, IF and LIM against f for each omega, for the bounded set at c = 0 and the T and 3T
+    basins at c > 0, with Theorem 3.1's existence bound."""
+    table = profile.columns
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.5), sharey=True)
+    keys = [
+        ("bounded", "c = 0: bounded set"),
+        ("T", f"c = {profile.basin_c:g}: T basin"),
+        ("3T", f"c = {profile.basin_c:g}: 3T basin"),
+    ]
+    for ax, (key, title) in zip(axes, keys, strict=True):
+        for i, omega in enumerate(omegas):
+            sel = table["omega"] == omega
+            for m, style in (("gim", "-"), ("if", "--"), ("lim", ":")):
+                ax.plot(
+                    table["f"][sel],
+                    table[f"{m}_{key}"][sel],
+                    style,
+                    color=f"C{i}",
+                    label=f"{m.upper()}, $\\omega$ = {omega}" if key == "bounded" else None,
+                )
+        ax.axvline(f_exist, color="k", lw=0.8)
+        ax.text(f_exist, 1.02, " Thm 3.1", fontsize=7)
+        ax.set_title(title)
+        ax.set_xlabel("forcing amplitude f")
+    axes[0].set_ylabel("GIM (fraction of the grid); IF, LIM (radius)")
+    axes[0].legend(fontsize=6, ncol=1)
+    fig.tight_layout()
+    return fig
+
+
+def safety_atlas(atlas: dict, omegas, fs, f_exist: float, grid: int, periods: int) -> plt.Figure:
+    """The safe fraction and the integrity factor over (omega, f), with the existence bound."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True)
+    for ax, key, label in (
+        (axes[0], "safe_fraction", "safe (bounded) fraction of the grid"),
+        (axes[1], "integrity_radius", "integrity factor (radius)"),
+    ):
+        mesh = ax.pcolormesh(omegas, fs, atlas[key].T, shading="nearest", cmap="viridis")
+        fig.colorbar(mesh, ax=ax, label=label)
+        ax.axhline(f_exist, color="w", lw=1.2, ls="--")
+        ax.text(omegas[0], f_exist + 0.005, " Theorem 3.1 existence bound", color="w", fontsize=7)
+        ax.set_xlabel(r"$\omega$")
+    axes[0].set_ylabel("f")
+    fig.suptitle(f"c = 0, from {grid}$^2$ initial conditions, {periods} periods", fontsize=8)
+    fig.tight_layout()
+    return fig
