@@ -27,7 +27,7 @@ EXECUTED := $(NOTEBOOKS:%=build/executed/$(PROFILE)/%.ipynb)
 # changed: its source, its params file, the package modules it imports, the lock
 $(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE))
 
-.PHONY: help env browser test figures reproduce profile sync lab bench lint lock clean
+.PHONY: help env browser test figures report reproduce profile sync lab bench lint lock clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk -F':.*?## ' '{printf "  make %-10s %s\n", $$1, $$2}'
@@ -62,6 +62,11 @@ figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), build/figu
 # whole run succeeded, so an interrupted `make figures` resumes at that notebook
 build/executed/$(PROFILE)/%.ipynb: build/stamps/$(PROFILE)/%.digest | $(STAMP)
 	$(PY) -m pullin.paper.pipeline notebooks/$*.py --profile $(PROFILE)
+
+# the static site of the executed notebooks (self-contained pages, relative links); make's
+# rules above rerun the notebooks that are stale first
+report: $(EXECUTED) | $(STAMP) ## the executed notebooks as a static site: build/report/ (paper), build/report/<profile>/
+	$(PY) -m pullin.paper.report --profile $(PROFILE)
 
 reproduce: env ## rerun the paper profile from scratch in a temporary directory and compare every file with figures/ (sha256)
 	@tmp=$$(mktemp -d); echo "reproducing into $$tmp"; \

@@ -173,12 +173,14 @@ print("\n".join(manifest["files"]))
 if cfg.interactive:
     from IPython.display import display
 
+    from pullin.paper.lab import section_view
     from pullin.widgets import SectionExplorer
 
+    # starts from the paper-scale section when `make figures` left it in the cache
     explorer = SectionExplorer(
         section4(cfg.omegas[-1]),
         x_range=tuple(cfg.x_range),
-        seeds=cfg.orbits_per_line,
         periods=min(cfg.periods, 300),
+        cached=section_view(cfg.omegas[-1]),
     )
     display(explorer)

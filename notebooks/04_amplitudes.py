@@ -153,7 +153,11 @@ print("\n".join(manifest["files"]))
 if cfg.interactive:
     from IPython.display import display
 
+    from pullin.paper.lab import amplitude_view
     from pullin.widgets import MapExplorer
 
-    explorer = MapExplorer(p, x_range=cfg.x_range, v_range=cfg.v_range, quantity="amplitude")
+    # starts from the paper-scale map when `make figures` left it in the cache
+    explorer = MapExplorer(
+        p, x_range=cfg.x_range, v_range=cfg.v_range, quantity="amplitude", cached=amplitude_view()
+    )
     display(explorer)

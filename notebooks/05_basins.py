@@ -176,9 +176,16 @@ print("\n".join(manifest["files"]))
 if cfg.interactive:
     from IPython.display import display
 
+    from pullin.paper.lab import basin_view
     from pullin.widgets import MapExplorer
 
+    # starts from the paper-scale basin map (c = 1e-3) when `make figures` left it in the cache
     explorer = MapExplorer(
-        model(0.005), x_range=cfg.x_range, v_range=cfg.v_range, quantity="basins", periods=600
+        model(0.005),
+        x_range=cfg.x_range,
+        v_range=cfg.v_range,
+        quantity="basins",
+        periods=600,
+        cached=basin_view(),
     )
     display(explorer)

@@ -274,7 +274,15 @@ print("\n".join(manifest["files"]))
 if cfg.interactive:
     from IPython.display import display
 
+    from pullin.paper.lab import section_view
     from pullin.widgets import SectionExplorer
 
-    explorer = SectionExplorer(section4(cfg.study_omega), overlay=(3, 4), periods=300)
+    # starts from notebook 03's paper-scale section at this omega when it is in the cache; the
+    # c slider is logarithmic (down to 1e-7, where the 4T to 10T folds lie), "c = 0" beside it
+    explorer = SectionExplorer(
+        section4(cfg.study_omega),
+        overlay=(3, 4),
+        periods=300,
+        cached=section_view(cfg.study_omega),
+    )
     display(explorer)

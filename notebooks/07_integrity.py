@@ -169,12 +169,15 @@ print("\n".join(manifest["files"]))
 if cfg.interactive:
     from IPython.display import display
 
+    from pullin.paper.lab import amplitude_view
     from pullin.widgets import MapExplorer
 
+    # starts from notebook 04's paper-scale map (f = 0.3, omega = 1.3) when it is in the cache
     explorer = MapExplorer(
         Params(alpha=cfg.alpha, Vd=cfg.Vd, f=0.3, omega=1.3),
         x_range=cfg.x_range,
         v_range=cfg.v_range,
         quantity="amplitude",
+        cached=amplitude_view(),
     )
     display(explorer)

@@ -25,7 +25,7 @@ def test_atlas_on_two_workers_then_resume(tmp_path):
 
     # an interrupted run: two tiles never written, and a stray temporary file of one in flight
     for w, f in [(1.2, 0.3), (1.3, 0.1)]:
-        path = cache_path("atlas", {"spec": SPEC, "omega": w, "f": f}, tmp_path)
+        path = cache_path("atlas", {"spec": SPEC, "omega": w, "f": f}, tmp_path, "pullin.atlas")
         path.unlink()
     (tmp_path / ".atlas-interrupted.npz.123.tmp").write_bytes(b"half a file")
     kept = {p.name: p.stat().st_mtime_ns for p in tmp_path.glob("atlas-*.npz")}

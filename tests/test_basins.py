@@ -1,8 +1,11 @@
+"""The basin mapper: capture ellipses that map into themselves, labels against long plain
+integration, discovery of unknown attractors, and the discretisation carried through."""
+
 import numpy as np
 import pytest
 
-from pullin import Params, find_orbit, stroboscopic_map
-from pullin.basins import attractor, basins, discover
+from pullin import AttractorMapper, Params, attractor, find_orbit, stroboscopic_map
+from pullin.basins import _free_name, discover, find_attractors
 
 
 @pytest.fixture(scope="module")
@@ -24,41 +27,87 @@ def test_capture_ellipses_are_mapped_into_themselves(fig7):
             w = rng.uniform(-1, 1, (200, 2))
             w = w[np.hypot(*w.T) <= 1] * a.radius
             z = centre + w @ np.linalg.inv(inv).T
-            xs, vs, fate = stroboscopic_map(p, z[:, 0], z[:, 1], a.orbit.period)
-            image = (np.column_stack([xs, vs]) - centre) @ inv.T
-            assert np.all(fate == 0)
+            img = stroboscopic_map(p, z[:, 0], z[:, 1], a.orbit.period)
+            image = (np.column_stack([img.x, img.v]) - centre) @ inv.T
+            assert np.all(img.fate == 0)
             assert np.all(np.hypot(*image.T) <= a.contraction * np.hypot(*w.T) + 1e-12)
 
 
 def test_labels_agree_with_long_plain_integration(fig7):
     p, T, three = fig7
     X, V = np.meshgrid(np.linspace(-0.41, 0.55, 14), np.linspace(-0.41, 0.41, 14))
-    res = basins(p, X, V, [T, three], 4000)
-    full = basins(p, X, V, [T, three], 4000, early=False)
-    np.testing.assert_array_equal(res.label, full.label)
-    assert res.work_periods < full.work_periods
-    names = res.names
-    xs, vs, fate = stroboscopic_map(p, X, V, 9000)
+    early = AttractorMapper(p, 4000, attractors=[T, three], discover=0)
+    full = AttractorMapper(p, 4000, attractors=[T, three], discover=0, early=False)
+    res, ref = early.basins_of_attraction(X, V), full.basins_of_attraction(X, V)
+    np.testing.assert_array_equal(res.label, ref.label)
+    assert res.work_periods < ref.work_periods
+    plain = stroboscopic_map(p, X, V, 9000)
     for i in np.ndindex(X.shape):
-        name = names[res.label[i]]
+        name = res.names[res.label[i]]
         if name == "PULL_IN":
-            assert fate[i] == 1
+            assert plain.fate[i] == 1
         elif name in ("T", "3T"):
             a = T if name == "T" else three
-            assert fate[i] == 0
-            assert np.hypot(*(a.centres - [xs[i], vs[i]]).T).min() < 1e-3
+            assert plain.fate[i] == 0
+            assert np.hypot(*(a.centres - [plain.x[i], plain.v[i]]).T).min() < 1e-3
     fractions = res.fractions()
     assert sum(fractions.values()) == pytest.approx(1.0)
     assert fractions["T"] > 0.3 and fractions["3T"] > 0.1 and fractions["ESCAPED"] == 0
+    assert res.mean_settle_period > 0
 
 
-def test_unknown_attractor_is_discovered_by_recurrence(fig7):
+def test_the_mapper_finds_the_attractors_itself(fig7):
+    """Built without attractors, the mapper finds the central T orbit and continues the c = 0
+    elliptic 3T orbit to c = 1e-3: the same orbits as Newton from the known guesses."""
+    p, T, three = fig7
+    found = find_attractors(p)
+    assert [a.name for a in found] == ["T", "3T"]
+    assert np.hypot(*(found[0].centres - T.centres[0]).T).min() < 1e-10
+    assert np.hypot(*(found[1].centres - three.centres[0]).T).min() < 1e-10
+    assert find_attractors(p.replace(c=0.0)) == []  # area preserving: no attractor
+
+
+def test_unknown_attractor_is_discovered_and_its_basin_labelled(fig7):
+    """Without the 3T attractor the mapper leaves its basin unsettled, discovers it by
+    recurrence and labels those starts again: the same labels as a mapper that knew it."""
     p, T, three = fig7
     X, V = np.meshgrid(np.linspace(-0.3, 0.3, 8), np.linspace(-0.3, 0.3, 8))
-    without_3T = basins(p, X, V, [T], 3000)
-    found = discover(p, without_3T, [T])
-    assert [a.name for a in found] == ["3T"]
-    assert np.hypot(*(found[0].centres - three.centres[0]).T).min() < 1e-8
+    mapper = AttractorMapper(p, 3000, attractors=[T], discover=20)
+    res = mapper.basins_of_attraction(X, V)
+    assert [a.name for a in mapper.discovered] == ["3T"]
+    assert np.hypot(*(mapper.discovered[0].centres - three.centres[0]).T).min() < 1e-8
+    knew = AttractorMapper(p, 3000, attractors=[T, three], discover=0).basins_of_attraction(X, V)
+    assert res.names == knew.names
+    np.testing.assert_array_equal(res.label, knew.label)
+
+
+def test_discovered_names_follow_the_documented_scheme(fig7):
+    _, T, three = fig7
+    assert _free_name("3T", [T]) == "3T"
+    assert _free_name("3T", [T, three]) == "3T-b"
+    b = attractor("3T-b", three.orbit)
+    assert _free_name("3T", [T, three, b]) == "3T-c"
+
+
+def test_the_discretisation_must_match(fig7):
+    """Attractors found at N = 128 cannot label a scan at N = 64 (their capture ellipses are
+    the other discretisation's): an error, not a silent mismatch."""
+    p, T, three = fig7
+    with pytest.raises(ValueError, match="found with steps_per_period = 128.*integrates with 64"):
+        AttractorMapper(p, 100, attractors=[T, three], steps_per_period=64)
+    X, V = np.meshgrid(np.linspace(-0.3, 0.3, 4), np.linspace(-0.3, 0.3, 4))
+    res = AttractorMapper(p, 50, attractors=[T], discover=0).basins_of_attraction(X, V)
+    coarse = attractor("3T", find_orbit(p, 3, (-0.23, 0.0), steps_per_period=64))
+    with pytest.raises(ValueError, match="found with steps_per_period = 64"):
+        discover(p, res, [coarse])
+
+
+def test_mapper_at_another_step_finds_its_own_attractors(fig7):
+    p, _, _ = fig7
+    mapper = AttractorMapper(p, 200, steps_per_period=64, discover=0)
+    assert [a.orbit.steps_per_period for a in mapper.attractors] == [64, 64]
+    X, V = np.meshgrid(np.linspace(-0.1, 0.1, 3), np.linspace(-0.1, 0.1, 3))
+    assert mapper.basins_of_attraction(X, V).steps_per_period == 64
 
 
 def test_an_unstable_orbit_has_no_basin(fig7):

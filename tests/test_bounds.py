@@ -17,28 +17,18 @@ from pullin.bounds import (
 from pullin.integrate import trajectory
 from pullin.model import restoring_force
 from pullin.orbits import find_orbit
+from pullin.bounds import a_alpha_printed, sknw19_printed
+from pullin.pull_in import pull_in_voltage
 from pullin.reference import max_graphene_product, rhs
-from pullin.thresholds import pull_in_voltage
 
 ALPHAS = [1e-8, 1e-3, 0.1, 0.5, 0.99, 1.0, 1.01, 2.0, 5.0, 20.0]
-
-
-def _printed_a_alpha(a):
-    """Eq. (3.3) exactly as printed."""
-    mu = np.sqrt(4 * a * a - 4 * a + 9)
-    return (2 * a + 3 - mu) * (5 - 2 * a + mu) * (6 * a - 3 + mu) ** 2 / (4096 * a**3)
-
-
-def _printed_sknw19(a):
-    m = np.sqrt(4 * a * a - 6 * a + 9)
-    return (2 * a + 3 - m) * (-4 * a * a + 24 * a - 9 + 2 * a * m + 3 * m) / (648 * a * a)
 
 
 @pytest.mark.parametrize("alpha", ALPHAS)
 def test_a_alpha_is_the_maximum_of_the_graphene_product(alpha):
     assert_allclose(a_alpha(alpha), max_graphene_product(alpha), rtol=1e-10)
     if alpha >= 1e-3:
-        assert_allclose(a_alpha(alpha), _printed_a_alpha(alpha), rtol=1e-10)
+        assert_allclose(a_alpha(alpha), a_alpha_printed(alpha), rtol=1e-10)
 
 
 def test_a_alpha_limit_is_4_over_27():
@@ -47,7 +37,7 @@ def test_a_alpha_limit_is_4_over_27():
 
 @pytest.mark.parametrize("alpha", [a for a in ALPHAS if a >= 1e-3])
 def test_sknw19_matches_the_printed_formula(alpha):
-    assert_allclose(sknw19_lambda_squared(alpha), _printed_sknw19(alpha), rtol=1e-9)
+    assert_allclose(sknw19_lambda_squared(alpha), sknw19_printed(alpha), rtol=1e-9)
 
 
 def test_sknw19_linear_limit_is_one_eighth():
@@ -120,7 +110,8 @@ def test_amplitude_lemmas_on_damped_T_periodic_solutions(alpha, c, omega, printe
     (sqrt(T)/(2c), with the alpha/(alpha - 1) term kept for alpha < 1) fails for small alpha."""
     p = Params.from_lambda_delta(alpha=alpha, lam=0.2, delta=0.5, omega=omega, c=c)
     orbit = find_orbit(p, 1, (0.05, 0.0))
-    _, x, v = trajectory(p, *orbit.points[0], 1)
+    path = trajectory(p, *orbit.points[0], 1)
+    x, v = path.x, path.v
     ref = solve_ivp(rhs(p), (0, p.period), orbit.points[0], "DOP853", rtol=1e-12, atol=1e-14)
     assert_allclose(ref.y[:, -1], orbit.points[0], atol=1e-9)  # a true T-periodic solution
     assert 0 <= x.max() <= upper_amplitude_bound(alpha, p.V_min)

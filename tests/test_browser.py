@@ -1,7 +1,11 @@
-"""End to end in a real browser: JupyterLab on localhost, Debian's headless Chromium driven by
-playwright. Open notebook 03 (quick parameters, ``interactive`` on), run all cells, then use the
-section explorer as a user would: drag the omega slider and click on the section, and check that
-the kernel redrew the plot each time (the status line counts redraws, the canvas pixels change).
+"""End to end in a real browser: JupyterLab started as ``make lab`` starts it (the command line
+of ``pullin.paper.lab.command``, as root when the tests run as root, with the project's lab
+settings), Debian's headless Chromium driven by playwright. Prepared notebooks (quick
+parameters, ``interactive`` on) are opened, checked not to be marked modified and not to be
+covered by JupyterLab's news pop-up, run (Run All Cells), and their explorers used as a user
+would: drag the omega slider, type c = 1e-5 into the log slider's readout, click on the section;
+click on the basin map and read the label under the mouse; drag a zoom box on the amplitude map.
+Each time the kernel must redraw (the status line counts redraws, the canvas pixels change).
 
 Chromium comes from Debian (``make browser`` installs it; ``PULLIN_CHROMIUM`` names another
 binary); playwright downloads no browser. Screenshots go to $PULLIN_SCREENSHOTS if set."""
@@ -22,7 +26,8 @@ from playwright.sync_api import Error as PlaywrightError
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from playwright.sync_api import expect, sync_playwright
 
-from pullin.pipeline import ROOT, prepare
+from pullin.paper import lab as project_lab
+from pullin.paper.pipeline import ROOT, prepare
 
 CHROMIUM = os.environ.get("PULLIN_CHROMIUM", "/usr/bin/chromium")
 # without the background-networking flags Chromium calls out to Google's hosts, refused here
@@ -35,9 +40,11 @@ CHROMIUM_FLAGS = [
     "--disable-component-update",
     "--disable-sync",
 ]
-NOTEBOOKS = ("03_pss", "04_amplitudes")  # the section explorer, the amplitude map
+NOTEBOOKS = ("03_pss", "04_amplitudes", "05_basins")  # section, amplitude and basin maps
 RUN_TIMEOUT_MS = 300_000  # kernel start, the quick notebook and numba's first load
 REDRAW_TIMEOUT_MS = 60_000
+# a label of the basin map, by name (the attractors are named nT, nT-b, ...)
+LABEL = r"(\d+T(-[a-z])?|PULL_IN|ESCAPED|UNSETTLED)"
 
 
 def _free_port() -> int:
@@ -48,7 +55,11 @@ def _free_port() -> int:
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
-    """JupyterLab serving prepared copies of notebooks 03 and 04 from a temporary directory."""
+    """JupyterLab serving prepared copies of notebooks 03, 04 and 05 from a temporary directory,
+    started with ``make lab``'s command line (``pullin.paper.lab.command``). The runtime,
+    config, workspace and user-settings folders are empty temporary ones, so what JupyterLab
+    shows follows from the project's own settings: the overrides ``make env`` wrote into the
+    environment (``python -m pullin.paper.lab settings``)."""
     if not (Path(CHROMIUM).is_file() and os.access(CHROMIUM, os.X_OK)):
         pytest.fail(
             f"PULLIN_CHROMIUM = {CHROMIUM} is not an executable: run `make browser` (apt-get "
@@ -59,37 +70,21 @@ def lab(tmp_path_factory):
     for name in NOTEBOOKS:
         source = ROOT / "notebooks" / f"{name}.py"
         prepare(source, "quick", notebooks / f"{name}.ipynb", figures=root / name, interactive=True)
-    settings = root / "settings" / "@jupyterlab" / "apputils-extension"
-    settings.mkdir(parents=True)
-    (settings / "notification.jupyterlab-settings").write_text(
-        json.dumps({"fetchNews": "false", "checkForUpdates": False})
-    )
     port, token = _free_port(), secrets.token_hex(16)
     env = {
         **os.environ,
         "JUPYTER_CONFIG_DIR": str(root / "config"),
         "JUPYTER_RUNTIME_DIR": str(root / "runtime"),
-        "JUPYTERLAB_SETTINGS_DIR": str(root / "settings"),
+        "JUPYTERLAB_SETTINGS_DIR": str(root / "user-settings"),  # empty: no user settings
         "JUPYTERLAB_WORKSPACES_DIR": str(root / "workspaces"),
-        "PULLIN_CACHE_DIR": str(root / "cache"),
+        "PULLIN_CACHE_DIR": str(root / "cache"),  # empty: the explorers say "not cached"
+        "BROWSER": "true",  # should the command line ask for a browser, none opens
     }
+    argv = project_lab.command(port, token, notebooks)
+    if os.geteuid() == 0:
+        assert "--allow-root" in argv  # make lab as root: JupyterLab refuses root without it
     log = (root / "lab.log").open("w")
-    server = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "jupyterlab",
-            "--no-browser",
-            "--ServerApp.ip=127.0.0.1",
-            f"--ServerApp.port={port}",
-            f"--IdentityProvider.token={token}",
-            f"--ServerApp.root_dir={notebooks}",
-            *(["--allow-root"] if os.geteuid() == 0 else []),
-        ],
-        env=env,
-        stdout=log,
-        stderr=subprocess.STDOUT,
-    )
+    server = subprocess.Popen(argv, env=env, stdout=log, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 120
@@ -103,7 +98,7 @@ def lab(tmp_path_factory):
                     tail = (root / "lab.log").read_text()[-3000:]
                     pytest.fail(f"JupyterLab did not start on port {port}:\n{tail}")
                 time.sleep(0.5)
-        yield {"url": url, "token": token, "root": root}
+        yield {"url": url, "token": token, "root": root, "argv": argv}
     finally:
         server.terminate()
         try:
@@ -158,11 +153,29 @@ def _run_all_cells(page) -> None:
     raise AssertionError("Run All Cells started no cell")
 
 
+def _settle(page, seconds: float = 3.0) -> None:
+    """Let JupyterLab finish what it does after a page load (settings, notifications)."""
+    page.wait_for_timeout(int(seconds * 1000))
+
+
+def _no_news_popup(page) -> None:
+    """No notification toast (the news question, an update notice) covers the page."""
+    toasts = page.locator(".Toastify__toast, .jp-Notification-Toast")
+    assert toasts.count() == 0, "a notification pop-up: " + " | ".join(toasts.all_inner_texts())
+
+
+def _not_modified(page, name: str) -> None:
+    """The notebook's tab is not marked modified (a prepared notebook opened, not yet run)."""
+    tab = page.locator(".lm-DockPanel-tabBar .lm-TabBar-tab", has_text=f"{name}.ipynb")
+    expect(tab).to_have_count(1)
+    assert "jp-mod-dirty" not in (tab.get_attribute("class") or ""), f"{name} shows as modified"
+
+
 def _open_and_run(page, lab, name: str):
     """Open the notebook, wait until its kernel has answered over the websocket (the toolbar
-    says idle earlier; execute requests sent before that can be lost), run all its cells and
-    wait for the explorer's first draw. Returns the status line, the canvas and its first
-    screenshot."""
+    says idle earlier; execute requests sent before that can be lost), check that it is not
+    marked modified and that no pop-up covers it, run all its cells and wait for the
+    explorer's first draw. Returns the status line, the canvas and its first screenshot."""
     answered = []
 
     def watch(ws):
@@ -184,6 +197,9 @@ def _open_and_run(page, lab, name: str):
     expect(page.locator(".jp-Notebook-ExecutionIndicator[data-status='idle']")).to_have_count(
         1, timeout=RUN_TIMEOUT_MS
     )
+    _settle(page)
+    _not_modified(page, name)
+    _no_news_popup(page)
     _run_all_cells(page)
     status = page.locator(".pullin-status")
     failed = page.locator(".jp-OutputArea-output[data-mime-type*='error']")
@@ -196,30 +212,81 @@ def _open_and_run(page, lab, name: str):
     return status, canvas, _shot(page, canvas, f"{name}-1-opened")
 
 
+def _no_trailing_zeros(readout) -> str:
+    text = readout.inner_text().strip()
+    assert not re.search(r"\.\d*0$", text), f"readout {text!r} has trailing zeros"
+    return text
+
+
 def _use_the_section_explorer(page, lab) -> None:
     status, canvas, first = _open_and_run(page, lab, "03_pss")
+    assert "not cached: run `make figures`" in status.inner_text()  # an empty cache here
 
     # drag the omega slider to the left, as a user would
     readout = page.locator(".pullin-omega .widget-readout")
-    omega_before = float(readout.inner_text())
+    omega_before = float(_no_trailing_zeros(readout))
     box = page.locator(".pullin-omega .noUi-handle").bounding_box()
     page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
     page.mouse.down()
     page.mouse.move(box["x"] - 12, box["y"] + box["height"] / 2, steps=6)
     page.mouse.up()
     expect(status).to_contain_text("redraw #2", timeout=REDRAW_TIMEOUT_MS)
-    assert float(readout.inner_text()) < omega_before
+    assert float(_no_trailing_zeros(readout)) < omega_before
     second = _wait_for_new_pixels(canvas, first)
     _shot(page, canvas, "03_pss-2-omega")
     assert _redraws(status) == 2  # one drag, one redraw (fires on release, debounced)
+
+    # c = 1e-5, typed into the log slider's readout: below the 4T fold, out of reach of the
+    # old linear slider (step 1e-4); at c > 0 the central T orbit turns into a stable focus
+    assert "1T: elliptic" in status.inner_text()
+    page.locator(".pullin-c-zero").click()  # "c = 0" off: c comes from the slider
+    expect(status).to_contain_text("redraw #3", timeout=REDRAW_TIMEOUT_MS)
+    c_readout = page.locator(".pullin-c .widget-readout")
+    c_readout.click()
+    page.keyboard.press("Control+A")
+    page.keyboard.type("1e-5")
+    page.keyboard.press("Enter")
+    expect(status).to_contain_text("redraw #4", timeout=REDRAW_TIMEOUT_MS)
+    expect(c_readout).to_have_text(re.compile(r"^\s*(0\.00001|1e-5)\s*$"))
+    expect(status).to_contain_text("1T: stable_focus")
+    assert "Error" not in status.inner_text()
+    third = _wait_for_new_pixels(canvas, second)
 
     # click on the section: an orbit is launched from there and reported
     cbox = canvas.bounding_box()
     page.mouse.click(cbox["x"] + cbox["width"] * 0.55, cbox["y"] + cbox["height"] * 0.5)
     expect(status).to_contain_text("orbit from (", timeout=REDRAW_TIMEOUT_MS)
-    assert _redraws(status) == 3
-    _wait_for_new_pixels(canvas, second)
+    assert _redraws(status) == 5
+    _wait_for_new_pixels(canvas, third)
     _shot(page, canvas, "03_pss-3-clicked")
+
+
+def _use_the_basin_map(page, lab) -> None:
+    status, canvas, first = _open_and_run(page, lab, "05_basins")
+    assert "not cached: run `make figures`" in status.inner_text()
+    # the amplitude/basins toggle sits in one row
+    buttons = page.locator(".pullin-quantity button")
+    expect(buttons).to_have_count(2)
+    tops = {round(buttons.nth(k).bounding_box()["y"]) for k in range(2)}
+    assert len(tops) == 1, f"the toggle's buttons are stacked: {tops}"
+
+    # the cursor readout under the mouse names the label (ipympl's footer), never a code
+    cbox = canvas.bounding_box()
+    at = (cbox["x"] + cbox["width"] * 0.4, cbox["y"] + cbox["height"] * 0.5)
+    page.mouse.move(*at)
+    footer = page.locator(".jupyter-matplotlib-footer").last
+    expect(footer).to_contain_text(re.compile(rf"\[{LABEL}\]"), timeout=REDRAW_TIMEOUT_MS)
+    assert not re.search(r"\[-?\d", footer.inner_text()), footer.inner_text()
+
+    # a click launches a trajectory from that start and reports its label by name
+    page.mouse.click(*at)
+    expect(status).to_contain_text("redraw #2", timeout=REDRAW_TIMEOUT_MS)
+    report = status.inner_text()
+    assert re.search(rf"start \(-?[\d.]+, -?[\d.]+\): (settles on {LABEL}|{LABEL})", report), report
+    assert not re.search(r"\[\d", report)
+    _wait_for_new_pixels(canvas, first)
+    _shot(page, canvas, "05_basins-2-clicked")
+    _no_news_popup(page)
 
 
 def _use_the_zoom_box(page, lab) -> None:
@@ -240,8 +307,24 @@ def _use_the_zoom_box(page, lab) -> None:
     _wait_for_new_pixels(canvas, zoomed)
 
 
+def test_lab_starts_as_make_lab_starts_it_with_the_project_settings(lab):
+    """The server runs the command line of ``make lab`` (root: with --allow-root) and serves
+    the project's kernel and its notification settings (news and update checks off)."""
+    assert lab["argv"][1:4] == ["-m", "jupyter", "lab"]
+    query = f"?token={lab['token']}"
+    with urllib.request.urlopen(f"{lab['url']}/api/kernelspecs{query}", timeout=10) as r:
+        assert "pullin" in json.load(r)["kernelspecs"]
+    plugin = "@jupyterlab/apputils-extension:notification"
+    with urllib.request.urlopen(f"{lab['url']}/lab/api/settings/{plugin}{query}", timeout=10) as r:
+        schema = json.load(r)["schema"]["properties"]
+    assert schema["fetchNews"]["default"] == "false"
+    assert schema["checkForUpdates"]["default"] is False
+
+
 @pytest.mark.parametrize(
-    "use", [_use_the_section_explorer, _use_the_zoom_box], ids=["section", "zoom-box"]
+    "use",
+    [_use_the_section_explorer, _use_the_basin_map, _use_the_zoom_box],
+    ids=["section", "basin-map", "zoom-box"],
 )
 def test_explorer_in_jupyterlab(lab, use):
     with sync_playwright() as p:

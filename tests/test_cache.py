@@ -1,8 +1,14 @@
+"""The disk cache: compute once, exact keys, results rebuilt as the same dataclasses, and
+invalidation by exactly the modules a result depends on."""
+
+import shutil
+
 import numpy as np
 import pytest
 
-from pullin import Params
-from pullin.cache import cache_key, cached
+from pullin import Params, scan
+from pullin import _deps
+from pullin.cache import cache_key, cached, cached_result, code_version, is_cached
 
 
 def test_cached_computes_once_and_returns_the_stored_arrays(tmp_path):
@@ -29,3 +35,41 @@ def test_key_tells_apart_nearby_floats_and_types():
     assert cache_key({"x": 1}) != cache_key({"x": 1.0000000000000002})
     with pytest.raises(TypeError, match="cannot encode"):
         cache_key({"f": object()})
+
+
+def test_a_result_comes_back_as_the_same_dataclass(tmp_path):
+    p = Params(0.5, 0.01, 0.3, 1.3)
+    X, V = np.meshgrid(np.linspace(-0.3, 0.3, 5), np.linspace(-0.3, 0.3, 5))
+    computed = cached_result("scan", {"p": p}, lambda: scan(p, X, V, 20), directory=tmp_path)
+    assert is_cached("scan", {"p": p}, directory=tmp_path)
+    stored = cached_result("scan", {"p": p}, lambda: pytest.fail("recomputed"), directory=tmp_path)
+    assert type(stored) is type(computed) and stored.params == p and stored.rule == computed.rule
+    for name in ("fate", "exit_period", "amplitude", "x", "v"):
+        np.testing.assert_array_equal(getattr(stored, name), getattr(computed, name))
+    assert stored.bounded_fraction == computed.bounded_fraction
+
+
+def test_the_key_covers_exactly_the_modules_a_result_depends_on():
+    """A scan's entry depends on the integrator, the fates and the model, not on the widgets,
+    the basins or the paper's tooling: an edit there keeps it."""
+    files = {p.relative_to(_deps.PACKAGE_DIR).as_posix() for p in _deps.closure(["pullin.integrate"])}
+    assert {"integrate/kernels.py", "integrate/schemes.py", "fates.py", "model.py"} <= files
+    assert not any(f.startswith(("widgets/", "paper/")) or f == "basins.py" for f in files)
+    assert "basins.py" in {p.name for p in _deps.closure(["pullin.basins"])}
+
+
+def test_an_edit_of_a_dependency_invalidates_and_an_edit_elsewhere_does_not(tmp_path, monkeypatch):
+    """Edit a copy of the package: a change in fates.py moves the key of a result that depends
+    on the integrator; a change in widgets/base.py does not."""
+    package = tmp_path / "pullin"
+    shutil.copytree(_deps.PACKAGE_DIR, package, ignore=shutil.ignore_patterns("__pycache__"))
+
+    def digest():
+        return _deps.digest(_deps.closure(["pullin.integrate"], package), [])
+
+    before = digest()
+    (package / "widgets" / "base.py").write_text("# an edit\n" + (package / "widgets" / "base.py").read_text())
+    assert digest() == before
+    (package / "fates.py").write_text((package / "fates.py").read_text() + "\n# an edit\n")
+    assert digest() != before
+    assert code_version("pullin.integrate") == code_version(["pullin.integrate"])

@@ -7,9 +7,13 @@ from pullin.integrate import map_jacobian, stroboscopic_map
 from pullin.orbits import (
     OrbitKind,
     OrbitNotFound,
+    confirm_fold,
     continue_orbit,
     critical_damping,
+    damping_threshold,
     find_orbit,
+    fold_curve,
+    follow,
     locate_fold,
     procedure_damping,
     symmetric_orbits,
@@ -39,8 +43,12 @@ def test_symmetric_search_finds_the_3T_pair(omega13):
 
 
 def test_fold_is_a_double_multiplier_one(fold3):
-    assert 5e-3 < fold3.value < 1e-2 and fold3.residual < 1e-10
-    image, jac = map_jacobian(fold3.params, *fold3.point, 3)
+    """At the fold P^3(z) = z with a multiplier 1: c* = 7.8896486e-3 (test_pins pins it to
+    the 4th digit; here, against the committed table's value, to the fold's own residual)."""
+    assert fold3.value == pytest.approx(7.88964857e-3, rel=1e-8) and fold3.residual < 1e-10
+    assert (fold3.steps_per_period, fold3.scheme) == (128, "s6")
+    m = map_jacobian(fold3.params, *fold3.point, 3)
+    image, jac = m.image, m.jacobian
     assert_allclose(image, fold3.point, atol=1e-10)
     mu = np.sort(np.linalg.eigvals(jac).real)
     assert_allclose(mu[1], 1.0, atol=1e-7)
@@ -60,13 +68,13 @@ def test_direct_simulation_below_and_above_the_fold(omega13, fold3):
     node = [o for o in (stable, find_orbit(below, 3, stable.points[0] + [0.002, 0])) if o.stable]
     assert node, "no attracting 3T orbit just below c*"
     start = node[0].points[0] + [1e-4, 0.0]
-    x, v, _ = stroboscopic_map(below, start[0], start[1], 3 * 400)
-    assert np.hypot(x - node[0].points[0][0], v - node[0].points[0][1]) < 1e-4
+    res = stroboscopic_map(below, start[0], start[1], 3 * 400)
+    assert np.hypot(res.x - node[0].points[0][0], res.v - node[0].points[0][1]) < 1e-4
     above = omega13.replace(c=1.02 * fold3.value)
     with pytest.raises(OrbitNotFound):
         find_orbit(above, 3, fold3.point)
-    x, v, _ = stroboscopic_map(above, *fold3.point, 3 * 400)
-    assert np.hypot(x - fold3.point[0], v - fold3.point[1]) > 0.01  # it leaves
+    res = stroboscopic_map(above, *fold3.point, 3 * 400)
+    assert np.hypot(res.x - fold3.point[0], res.v - fold3.point[1]) > 0.01  # it leaves
 
 
 def test_continuation_through_the_fold_returns_on_the_saddle_branch(omega13, fold3):
@@ -104,3 +112,62 @@ def test_procedure_stops_before_the_fold(omega13, fold3):
     assert c_values[0] < proc.threshold <= fold3.value
     with pytest.raises(ValueError, match="positive and increasing"):
         procedure_damping(orbit, partner, [1e-3, 1e-4])
+
+
+@pytest.mark.parametrize("N", [128, 64])
+def test_fold_curve_follows_the_fold_in_omega_at_its_own_steps(omega13, N):
+    """The 3T fold followed in omega from 1.3 (at the fold's steps per period, 64 as well as
+    128): c* falls towards 0 as omega approaches the 3T orbit's end at 1.3796, every point is a
+    fold (P^3(z) = z, a multiplier 1) at the steps it was found with."""
+    start = critical_damping(omega13, 3, (-0.23, 0.0), steps_per_period=N)
+    omegas, folds = fold_curve(start, 1.36, step=0.02)
+    assert omegas[0] == 1.3 and omegas[-1] == pytest.approx(1.36)
+    values = np.array([fd.value for fd in folds])
+    assert np.all(np.diff(values) < 0) and values[-1] < 0.5 * values[0]
+    for fd in folds[::2]:
+        assert fd.steps_per_period == N and fd.residual < 1e-9
+        m = map_jacobian(fd.params, *fd.point, 3, steps_per_period=N)
+        assert abs(np.linalg.det(m.jacobian - np.eye(2))) < 1e-7
+
+
+def test_continuation_in_omega_ends_where_the_3T_orbit_meets_the_T_orbit():
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3)
+    elliptic = next(o for o in symmetric_orbits(p, 3) if o.stable)
+    branch = continue_orbit(elliptic, "omega", 1.45, max_step=0.05, bounds=(1.29, 1.45))
+    assert branch.folds and branch.folds[0].value == pytest.approx(1.3795783, abs=1e-5)
+    kinds = [k.name for k in branch.kinds]
+    assert kinds[0] == "ELLIPTIC" and "HYPERBOLIC" in kinds
+
+
+def test_follow_moves_an_orbit_to_a_small_damping(omega13):
+    elliptic = find_orbit(omega13, 3, (-0.23, 0.0))
+    damped = follow(elliptic, "c", 1e-3)
+    direct = find_orbit(omega13.replace(c=1e-3), 3, (-0.23, 0.0))
+    assert damped.kind is OrbitKind.STABLE_FOCUS
+    assert np.hypot(*(direct.points - damped.points[0]).T).min() < 1e-10
+    with pytest.raises(OrbitNotFound, match="cannot be followed"):
+        follow(elliptic, "c", 0.05)  # past its fold at 7.9e-3
+
+
+def test_confirm_fold_by_simulation(omega13, fold3):
+    elliptic = find_orbit(omega13, 3, (-0.23, 0.0))
+    check = confirm_fold(fold3, elliptic, margin=0.02, max_periods=20_000)
+    assert check.confirmed and check.above_distance > 0.01
+    with pytest.raises(ValueError, match="margin"):
+        confirm_fold(fold3, elliptic, margin=1.5)
+
+
+def test_a_row_of_the_damping_table(omega13):
+    """damping_threshold on a coarse grid (ratio 1.25): the fold, the fold at 2N within 1e-5,
+    the branch back to c = 0 on the hyperbolic partner, the procedure's threshold at or below
+    the fold (one grid step), the finite-horizon and strict readings no later, and the fold
+    confirmed."""
+    elliptic = find_orbit(omega13, 3, (-0.23, 0.0))
+    row = damping_threshold(elliptic, ratio=1.25, start=0.3, max_periods=20_000, margin=0.05)
+    assert row.fold.value == pytest.approx(7.88964857e-3, rel=1e-8)
+    assert abs(row.fold_fine.value / row.fold.value - 1) < 1e-5
+    assert row.partner.kind is OrbitKind.HYPERBOLIC
+    assert row.procedure.threshold <= row.fold.value * 1.25
+    assert row.finite.threshold <= row.procedure.threshold
+    assert row.strict.threshold <= row.procedure.threshold
+    assert row.check.confirmed

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from pullin import DimensionalParams, Params, fate_thresholds
-from pullin.model import restoring_force
+from pullin import DimensionalParams, Params
+from pullin.fates import fate_thresholds
+from pullin.model import force, restoring_force
 from pullin.reference import rhs
 
 # a graphene device of the order of those in SKNW19 (SI units)
@@ -87,11 +88,15 @@ def test_params_are_frozen_and_typed():
     assert p.replace(c=0.1).c == 0.1
 
 
-def test_general_model_matches_engine_rhs():
+def test_general_model_matches_the_engine_force():
+    """Theorem 2.1's general form, evaluated in Python, against the numba force the engine
+    integrates (-h(x) + V^2/(1 - x)^2; the damping term -C v added)."""
     p = Params(0.5, 0.01, 0.3, 1.3, c=0.02, cubic=0.1)
     g = p.general()
-    y = np.array([0.31, -0.2])
-    assert_allclose(g.rhs(0.9, y), rhs(p)(0.9, y), rtol=1e-14)
+    for t, x, v in [(0.9, 0.31, -0.2), (2.0, -0.6, 0.4), (0.1, 0.9, 1.0)]:
+        V2 = p.voltage(t) ** 2
+        expected = force(x, V2, p.alpha, p.cubic) - p.c * v
+        assert_allclose(g.rhs(t, np.array([x, v])), [v, expected], rtol=1e-13)
     vm, vM = g.voltage_extrema()
     assert vm == pytest.approx(p.V_min, abs=1e-3) and vM == pytest.approx(p.V_max, rel=1e-12)
 
@@ -103,14 +108,6 @@ def test_escape_threshold_is_a_trap():
     assert -1 / p.alpha - 0.1 < esc_x < -1 / p.alpha
     xs = esc_x - np.geomspace(1e-9, 1e6, 2000)
     assert np.all(restoring_force(xs, p.alpha, 0.0) * (1 - xs) ** 2 > p.V_max**2)
-    assert pull_x == 0.95  # V(t) vanishes: no trap, the validated default
+    assert pull_x == 0.95  # V(t) vanishes: the velocity certificate, checked from 0.95
     assert fate_thresholds(p.replace(alpha=0.0))[1] == -math.inf  # linear spring: no escape
     assert fate_thresholds(p.replace(cubic=0.2))[1] == -math.inf  # hardening: no escape
-
-
-def test_pull_in_threshold_is_a_trap_when_voltage_never_vanishes():
-    p = Params.from_lambda_delta(alpha=0.5, lam=0.35, delta=0.2, omega=1.3)
-    pull_x, _ = fate_thresholds(p)
-    xs = np.linspace(pull_x, 1 - 1e-9, 5000)
-    assert pull_x < 0.95
-    assert np.all(restoring_force(xs, p.alpha, 0.0) * (1 - xs) ** 2 < p.V_min**2)

@@ -4,8 +4,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from pullin.notebook import Outputs, ParameterError, check_parameters, read_table
-from pullin.plotting import save_figure
+from pullin import OrbitNotFound
+from pullin.paper.notebook import (
+    Outputs,
+    ParameterError,
+    PremiseError,
+    check_parameters,
+    load_yaml,
+    read_table,
+)
+from pullin.paper.plotting import save_figure
 
 
 def _namespace(**values):
@@ -60,6 +68,49 @@ def test_check_parameters_reads_the_file(tmp_path):
         check_parameters(_namespace(params_file=str(f)))
 
 
+def test_a_yaml_syntax_error_is_one_line_naming_file_line_and_column(tmp_path):
+    f = tmp_path / "bad.yaml"
+    f.write_text("n: 3\nx: 0.5: 1\nflag: false\n")
+    with pytest.raises(ParameterError) as info:
+        check_parameters(_namespace(params_file=str(f)))
+    message = str(info.value)
+    assert message.startswith(f"{f}:2:") and "YAML syntax error: mapping values" in message
+    assert "\n" not in message
+    with pytest.raises(ParameterError, match=r"cannot be read"):
+        load_yaml(tmp_path / "missing.yaml")
+
+
+@pytest.mark.parametrize("text", ["x: .nan", "xs: [0.1, .nan]", "x: .inf"])
+def test_a_non_finite_value_in_the_file_must_be_finite(tmp_path, text):
+    """Not 'was not injected (the notebook has nan)' (nan != nan): the value is refused."""
+    f = tmp_path / "p.yaml"
+    f.write_text("n: 3\nx: 0.5\nflag: false\nxs: [0.1, 0.2]\n" + text + "\n")
+    key = text.split(":")[0]
+    with pytest.raises(ParameterError, match=rf"{f}: {key}.* must be finite"):
+        check_parameters(_namespace(params_file=str(f)))
+
+
+@pytest.mark.parametrize("key", ["params_file", "figure_dir", "interactive"])
+def test_a_pipeline_key_in_a_params_file_is_reserved(tmp_path, key):
+    f = tmp_path / "p.yaml"
+    f.write_text(f"n: 3\nx: 0.5\nflag: false\nxs: [0.1, 0.2]\n{key}: x\n")
+    with pytest.raises(ParameterError, match=rf"{f}: {key} is reserved"):
+        check_parameters(_namespace(params_file=str(f)))
+
+
+def test_a_failed_premise_names_the_file_and_the_parameters(tmp_path):
+    ns = _namespace(params_file="")
+    ns["__annotations__"] = {**ns["__annotations__"], "f": float, "omega": float}
+    ns |= {"f": 5.0, "omega": 1.3}
+    cfg = check_parameters(ns)
+    with pytest.raises(PremiseError, match=r"at f = 5\.0, omega = 1\.3: every start pulls in"):
+        cfg.premise(False, "every start pulls in")
+    cfg.premise(True, "never raised")
+    with pytest.raises(PremiseError, match=r"the central T orbit failed: no orbit"):
+        with cfg.requires("the central T orbit"):
+            raise OrbitNotFound("no orbit")
+
+
 def _figure():
     fig, ax = plt.subplots(figsize=(3, 2))
     ax.plot(np.linspace(0, 1, 50) ** 2, label="x^2")
@@ -79,9 +130,9 @@ def test_figures_are_byte_identical_from_run_to_run(tmp_path):
 
 def test_outputs_declares_writes_and_checks(tmp_path):
     out = Outputs(str(tmp_path), "nb", figures=["f"], tables=["t"])
-    text = out.table("t", {"a": [1, 2.5], "name": ["x", "y"]})
-    assert text == "a,name\n1,x\n2.5,y\n"
-    assert read_table(tmp_path / "t.csv")["a"].tolist() == [1.0, 2.5]
+    text = out.table("t", {"a": [1, 2.5], "name": ["x", "y"], "b": [float("nan"), None]})
+    assert text == "a,name,b\n1,x,\n2.5,y,\n"
+    assert not (tmp_path / "t.csv").exists()  # staged until finish()
     with pytest.raises(ValueError, match="not declared"):
         out.table("other", {"a": [1]})
     with pytest.raises(RuntimeError, match=r"declared but not written: f\.pdf, f\.png"):
@@ -90,3 +141,19 @@ def test_outputs_declares_writes_and_checks(tmp_path):
     plt.close("all")
     manifest = out.finish()
     assert sorted(manifest["files"]) == ["f.pdf", "f.png", "t.csv"]
+    assert read_table(tmp_path / "t.csv")["a"].tolist() == [1.0, 2.5]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.pdf", "f.png", "nb.manifest.json", "t.csv"]
+
+
+def test_a_run_that_fails_before_finish_changes_nothing(tmp_path):
+    """The outputs of a failed notebook never reach figure_dir: the previous ones stay."""
+    (tmp_path / "t.csv").write_text("old\n")
+    out = Outputs(str(tmp_path), "nb", tables=["t"])
+    out.table("t", {"a": [1]})
+    del out  # the notebook failed here
+    assert (tmp_path / "t.csv").read_text() == "old\n"
+    again = Outputs(str(tmp_path), "nb", tables=["t"])  # the rerun clears the stale staging
+    again.table("t", {"a": [2]})
+    again.finish()
+    assert (tmp_path / "t.csv").read_text() == "a\n2\n"
+    assert not any(p.name.startswith(".") for p in tmp_path.iterdir())

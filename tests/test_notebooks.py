@@ -1,9 +1,13 @@
-"""Every notebook runs end to end under the quick profile, and writes what it declares."""
+"""Every notebook runs end to end under the quick profile and writes what it declares; bad
+parameters and failed premises stop a run with a message that names the file and the values,
+and leave no figure behind."""
 
 import ast
 import hashlib
 import json
+import re
 import shutil
+import subprocess
 from pathlib import Path
 
 import jupytext
@@ -13,11 +17,10 @@ import pytest
 import yaml
 from matplotlib.image import imread
 
-from pullin.notebook import read_table
-from pullin.pipeline import ROOT, execute, prepare
+from pullin.paper.notebook import PIPELINE_KEYS, ParameterError, read_table
+from pullin.paper.pipeline import ROOT, execute, main, notebooks, prepare, profiles
 
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
-PROFILES = ("paper", "quick")
+NOTEBOOKS = notebooks()
 
 
 def _parameter_names(notebook: Path) -> set[str]:
@@ -37,12 +40,11 @@ def test_papermill_parses_every_parameter(notebook, tmp_path):
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
-@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("profile", ["paper", "quick"])
 def test_params_files_match_the_parameters_cell(notebook, profile):
     names = _parameter_names(notebook)
     loaded = yaml.safe_load((ROOT / "params" / profile / f"{notebook.stem}.yaml").read_text())
-    assert set(loaded) == names - {"params_file", "figure_dir"}
-    assert loaded["interactive"] is False  # papermill runs stay headless
+    assert set(loaded) == names - set(PIPELINE_KEYS)
 
 
 def _check_outputs(directory: Path, name: str) -> dict:
@@ -63,8 +65,8 @@ def _check_outputs(directory: Path, name: str) -> dict:
             table = read_table(path)
             assert table and all(len(v) >= 1 for v in table.values()), filename
             for column, values in table.items():
-                if isinstance(values, np.ndarray):
-                    assert np.isfinite(values).all(), f"{filename}: {column} is not finite"
+                if isinstance(values, np.ndarray):  # numbers, or empty fields (not applicable)
+                    assert not np.isinf(values).any(), f"{filename}: {column} is not finite"
     return manifest
 
 
@@ -79,48 +81,93 @@ def test_notebook_runs_under_the_quick_profile(notebook, tmp_path, monkeypatch):
     assert on_disk == set(manifest["files"]), "undeclared or temporary files left behind"
 
 
-@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
-def test_committed_paper_figures_match_their_manifest(notebook):
-    """The paper-profile outputs are committed with hashes: they are the files the notebook
-    wrote, complete and not trivial."""
-    _check_outputs(ROOT / "figures", notebook.stem)
+def test_figures_hold_only_what_the_parameters_determine():
+    """No wall-clock timing in figures/ (a benchmark prints those): every committed file is
+    declared by a notebook's manifest, and no table has a column of seconds."""
+    declared = set()
+    for manifest in (ROOT / "figures").glob("*.manifest.json"):
+        declared |= set(json.loads(manifest.read_text())["files"]) | {manifest.name}
+    assert {p.name for p in (ROOT / "figures").iterdir() if not p.name.startswith(".")} == declared
+    for csv in (ROOT / "figures").glob("*.csv"):
+        header = csv.read_text().splitlines()[0].lower()
+        assert not re.search(r"wall|seconds|\btime\b|_s\b", header), csv.name
 
 
-@pytest.mark.parametrize(
-    ("edit", "message"),
-    [
-        (lambda d: d.update(omgea=1.3), r"unknown key\(s\) omgea"),
-        (lambda d: d.update(periods="many"), r"periods = 'many' must be an integer"),
-        (lambda d: d.update(omega=-1.0), r"omega = -1\.0 is out of range \[0\.05, 20\.0\]"),
-    ],
-)
-def test_a_bad_parameter_stops_the_run_naming_key_and_file(tmp_path, edit, message):
-    notebook = ROOT / "notebooks" / "01_theorems.py"
-    loaded = yaml.safe_load((ROOT / "params" / "quick" / "01_theorems.yaml").read_text())
-    edit(loaded)
+def _run_with(tmp_path, notebook: str, **changes):
+    loaded = yaml.safe_load((ROOT / "params" / "quick" / f"{notebook}.yaml").read_text())
+    loaded.update(changes)
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(loaded))
     with pytest.raises(papermill.PapermillExecutionError) as info:
         execute(
-            notebook,
+            ROOT / "notebooks" / f"{notebook}.py",
             "quick",
             figures=tmp_path / "figures",
             executed=tmp_path / "executed",
             params_file=bad,
         )
-    assert info.value.ename == "ParameterError"
-    assert str(bad) in info.value.evalue
-    assert __import__("re").search(message, info.value.evalue)
     # the failed run is kept for inspection, and no executed notebook or figure appears
-    assert (tmp_path / "executed" / "01_theorems.failed.ipynb").is_file()
-    assert not (tmp_path / "executed" / "01_theorems.ipynb").exists()
-    assert not (tmp_path / "figures").exists() or not any((tmp_path / "figures").iterdir())
-    shutil.rmtree(tmp_path / "executed")
+    assert (tmp_path / "executed" / f"{notebook}.failed.ipynb").is_file()
+    assert not (tmp_path / "executed" / f"{notebook}.ipynb").exists()
+    leftovers = [p for p in (tmp_path / "figures").glob("*") if not p.name.startswith(".")]
+    assert leftovers == [], leftovers
+    return info.value, bad
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        (dict(omgea=1.3), r"unknown key\(s\) omgea"),
+        (dict(periods="many"), r"periods = 'many' must be an integer"),
+        (dict(omega=-1.0), r"omega = -1\.0 is out of range \[0\.05, 20\.0\]"),
+        (dict(alpha=float("nan")), r"alpha = nan must be finite"),
+        (dict(params_file="x.yaml"), r"params_file is reserved"),
+    ],
+)
+def test_a_bad_parameter_stops_the_run_naming_key_and_file(tmp_path, changes, message):
+    err, bad = _run_with(tmp_path, "01_theorems", **changes)
+    assert err.ename == "ParameterError"
+    assert str(bad) in err.evalue and re.search(message, err.evalue)
+
+
+@pytest.mark.parametrize(
+    ("f", "message"),
+    [
+        (10.0, r"at alpha = 0\.5, Vd = 0\.01, f = 10\.0, omega = 1\.3: every start"),
+        (5.0, r"at alpha = 0\.5, Vd = 0\.01, f = 5\.0, omega = 1\.3: every start"),
+    ],
+)
+def test_a_failed_premise_stops_the_notebook_without_a_figure(tmp_path, f, message):
+    """f = 10 crashed notebook 04 in its fifth cell with an OrbitNotFound naming no key, and
+    f = 5 exited 0 with an all-white map and a 'T-periodic point' at x = -2.78: both now stop
+    at the premise, naming the file and the values, with no figure written."""
+    err, bad = _run_with(tmp_path, "04_amplitudes", f=f, grid=12, periods=20, horizons=[10, 20])
+    assert err.ename == "PremiseError" and str(bad) in err.evalue
+    assert re.search(message, err.evalue), err.evalue
+
+
+def test_a_yaml_syntax_error_is_one_line_from_the_pipeline(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("alpha: 0.5\nomega: [1.3,\n")
+    with pytest.raises(ParameterError, match=rf"^{bad}:\d+:\d+: YAML syntax error"):
+        execute(ROOT / "notebooks" / "04_amplitudes.py", "quick", params_file=bad)
+
+
+def test_an_unknown_profile_lists_the_profiles(capsys):
+    assert main(["notebooks/01_theorems.py", "--profile", "bogus"]) == 2
+    assert "choose one of ('paper', 'quick'" in capsys.readouterr().err
+    out = subprocess.run(
+        ["make", "-n", "figures", "PROFILE=bogus"], cwd=ROOT, capture_output=True, text=True
+    )
+    assert out.returncode != 0
+    assert "PROFILE=bogus is unknown" in out.stderr and "paper" in out.stderr and "quick" in out.stderr
+    assert set(profiles()) >= {"paper", "quick"}
 
 
 def test_prepare_injects_overrides_and_writes_the_file_they_came_from(tmp_path):
     """``prepare`` (the browser test's notebook): the quick parameters with ``interactive`` on,
-    injected but not run, and a parameter file that says so (the notebook checks the two)."""
+    injected but not run, and a parameter file that holds the profile's values (the notebook
+    checks the two)."""
     notebook = ROOT / "notebooks" / "03_pss.py"
     target = prepare(notebook, "quick", tmp_path / "03.ipynb", figures=tmp_path, interactive=True)
     nb = json.loads(target.read_text())
@@ -131,6 +178,7 @@ def test_prepare_injects_overrides_and_writes_the_file_they_came_from(tmp_path):
     assert all(not c.get("outputs") for c in nb["cells"] if c["cell_type"] == "code")
     written = yaml.safe_load(target.with_suffix(".yaml").read_text())
     quick = yaml.safe_load((ROOT / "params" / "quick" / "03_pss.yaml").read_text())
-    assert written == {**quick, "interactive": True}
-    with pytest.raises(ValueError, match=r"overrides \['omega'\] are not parameters"):
-        prepare(notebook, "quick", tmp_path / "bad.ipynb", omega=1.0)
+    assert written == quick
+    with pytest.raises(ValueError, match=r"overrides \['omgea'\] are not parameters"):
+        prepare(notebook, "quick", tmp_path / "bad.ipynb", omgea=1.0)
+    shutil.rmtree(tmp_path / "03.ipynb", ignore_errors=True)

@@ -9,17 +9,21 @@ from pullin.integrate import map_jacobian, trajectory
 from pullin.orbits import (
     OrbitKind,
     OrbitNotFound,
+    central_orbit,
     classify,
+    equilibrium_guesses,
     find_orbit,
     find_orbits,
     multipliers,
+    recurrence_period,
 )
 from pullin.reference import rhs
 
 
 def test_trajectory_matches_dop853_and_the_map(paper):
-    t, x, v = trajectory(paper, 0.1, 0.05, 2)
-    (xn, vn), _ = map_jacobian(paper, 0.1, 0.05, 2)
+    path = trajectory(paper, 0.1, 0.05, 2)
+    t, x, v = path.t, path.x, path.v
+    xn, vn = map_jacobian(paper, 0.1, 0.05, 2).image
     assert t.size == 2 * 128 + 1 and (x[-1], v[-1]) == (xn, vn)
     ref = solve_ivp(rhs(paper), (0, t[-1]), [0.1, 0.05], "DOP853", t_eval=t, rtol=1e-12, atol=1e-14)
     # the kink of x|x| at 0 limits both methods to ~1e-9 here (tests/test_integrate.py)
@@ -28,8 +32,8 @@ def test_trajectory_matches_dop853_and_the_map(paper):
 
 
 def test_trajectory_stops_at_pull_in(paper):
-    t, x, _ = trajectory(paper, 0.5, 0.4, 20)
-    assert x[-1] >= 0.95 and t.size < 20 * 128 + 1
+    path = trajectory(paper, 0.5, 0.4, 20)
+    assert path.x[-1] >= 0.95 and path.t.size < 20 * 128 + 1 and path.fate.name == "PULL_IN"
 
 
 @pytest.mark.parametrize("c", [0.0, 1e-3])
@@ -58,15 +62,14 @@ def test_3T_orbits_multipliers_and_liouville(paper, c):
         for k in range(2):
             dz = np.zeros(2)
             dz[k] = eps
-            plus, _ = map_jacobian(p, *(orbit.points[0] + dz), 3)
-            minus, _ = map_jacobian(p, *(orbit.points[0] - dz), 3)
+            plus = map_jacobian(p, *(orbit.points[0] + dz), 3).image
+            minus = map_jacobian(p, *(orbit.points[0] - dz), 3).image
             fd[:, k] = (plus - minus) / (2 * eps)
         mu_fd = np.linalg.eigvals(fd)
         assert_allclose(np.sort_complex(mu_fd), np.sort_complex(orbit.multipliers), atol=1e-5)
         # every point of the orbit is a fixed point of P^3, consecutive points map by P
         for a, b in zip(orbit.points, np.roll(orbit.points, -1, axis=0), strict=True):
-            image, _ = map_jacobian(p, *a, 1)
-            assert_allclose(image, b, atol=1e-10)
+            assert_allclose(map_jacobian(p, *a, 1).image, b, atol=1e-10)
 
 
 def test_minimal_period_is_checked(paper):
@@ -124,7 +127,8 @@ def test_strongly_unstable_T_orbit_by_multiple_shooting():
     # det of entries ~1e5: Liouville holds to ~|mu_1|^2 eps
     assert_allclose(np.linalg.det(orbit.monodromy), 1.0, rtol=1e-5)
     assert_allclose(orbit.multipliers[0].real, max(np.linalg.eigvals(orbit.monodromy).real))
-    t, x, _ = orbit.path()
+    path = orbit.path()
+    t, x = path.t, path.x
     assert t.size == 129 and t[-1] == pytest.approx(p.period)
     th = theorem_2_1(p.restoring_force, p.V_min, p.V_max)
     assert th.upper_roots[-1] <= x.min() and x.max() <= th.lower_roots[-1]
@@ -136,3 +140,40 @@ def test_orbit_is_stable_under_a_finer_step(paper):
     coarse = find_orbit(paper, 3, (-0.23, 0.0))
     fine = find_orbit(paper, 3, (-0.23, 0.0), steps_per_period=256)
     assert_allclose(fine.points, coarse.points, atol=1e-7)
+
+
+def test_central_orbit_and_the_averaged_equilibria(paper):
+    """The averaged field's equilibria solve h(x)(1 - x)^2 = Vd^2 + f^2/2: three for section 4
+    (the centre, the hilltop saddle, the saddle beyond -1/alpha); the central T orbit continues
+    the first one in [0, 1) and is the elliptic T orbit near rest."""
+    eq = equilibrium_guesses(paper)
+    h = paper.restoring_force(eq[:, 0]) * (1 - eq[:, 0]) ** 2
+    assert_allclose(h, paper.Vd**2 + paper.f**2 / 2, rtol=1e-10)
+    assert eq.shape == (3, 2) and eq[0, 0] < -1 / paper.alpha < 0 < eq[1, 0] < eq[2, 0] < 1
+    T = central_orbit(paper)
+    assert T.kind is OrbitKind.ELLIPTIC and abs(T.points[0][0] - eq[1, 0]) < 0.05
+    assert_allclose(T.points[0], find_orbit(paper, 1, (0.03, 0.0)).points[0], atol=1e-12)
+
+
+@pytest.mark.parametrize("f", [5.0, 10.0])
+def test_no_central_orbit_when_every_start_pulls_in(paper, f):
+    """f = 5 or 10 (inside Params' range): the averaged field has no equilibrium in [0, 1), so
+    there is no central orbit, and the error says so with the parameters (a Newton from the
+    old fixed guess (0.03, 0) found an orbit at x = -2.78 for f = 5)."""
+    with pytest.raises(OrbitNotFound, match=rf"no central T orbit at Params\(.*f={f}.*no equilibrium in \[0, 1\)"):
+        central_orbit(paper.replace(f=f))
+
+
+def test_an_orbit_far_from_its_guess_is_refused(paper):
+    far = find_orbit(paper.replace(f=5.0), 1, (0.03, 0.0))  # the saddle near x = -2.78
+    assert far.points[0][0] < -2
+    with pytest.raises(OrbitNotFound, match=r"away: farther than max_distance = 0.25"):
+        find_orbit(paper.replace(f=5.0), 1, (0.03, 0.0), max_distance=0.25)
+
+
+def test_recurrence_period_of_a_settled_orbit():
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]] * 10)
+    assert recurrence_period(pts) == 3
+    assert recurrence_period(pts[:3]) is None
+    with pytest.raises(ValueError, match="points has shape"):
+        recurrence_period(np.zeros(5))

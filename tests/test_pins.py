@@ -16,13 +16,12 @@ import numpy as np
 import pytest
 import yaml
 
-from pullin import Params, find_orbit, scan
+from pullin import AttractorMapper, Params, attractor, find_orbit, scan
 from pullin.atlas import AtlasSpec, tile
-from pullin.basins import attractor, basins
 from pullin.bounds import a_alpha, free_period, range_bound, sknw19_lambda_squared
-from pullin.notebook import read_table
 from pullin.orbits import continue_orbit, locate_fold, symmetric_orbits
-from pullin.thresholds import pull_in_voltage
+from pullin.paper.notebook import read_table
+from pullin.pull_in import pull_in_voltage
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -85,7 +84,7 @@ def test_printed_lemma_3_3_counterexample():
     The swing is a difference of extrema sampled at the steps (d128 = 5e-5)."""
     p = Params.from_lambda_delta(alpha=0.2, lam=0.2, delta=0.5, omega=0.9, c=0.2)
     orbit = find_orbit(p, 1, (0.05, 0.0), steps_per_period=steps("02_graphene_bounds"))
-    _, x, _ = orbit.path()
+    x = orbit.path().x
     assert x.max() - x.min() == pytest.approx(0.53619, abs=5e-4)
     printed = range_bound(0.2, p.V_min, p.V_max, p.period, p.c, printed=True)
     assert printed == pytest.approx(0.037156193415056354, rel=1e-12)
@@ -188,7 +187,8 @@ def test_basin_fractions_on_a_small_grid():
     T = attractor("T", find_orbit(p, 1, (0.03, 0.0), steps_per_period=N))
     three = attractor("3T", find_orbit(p, 3, (-0.23, 0.0), steps_per_period=N))
     X, V = np.meshgrid(np.linspace(-0.41, 0.55, 30), np.linspace(-0.41, 0.41, 30))
-    fractions = basins(p, X, V, [T, three], 4000, steps_per_period=N).fractions()
+    mapper = AttractorMapper(p, 4000, attractors=[T, three], discover=0, steps_per_period=N)
+    fractions = mapper.basins_fractions(X, V)
     assert fractions["T"] == pytest.approx(0.454444, abs=3 / 900)
     assert fractions["3T"] == pytest.approx(0.302222, abs=3 / 900)
     assert fractions["PULL_IN"] == pytest.approx(0.238889, abs=3 / 900)

@@ -5,13 +5,14 @@ import asyncio
 
 import numpy as np
 import pytest
-from matplotlib.backend_bases import MouseEvent
+from matplotlib.backend_bases import MouseButton, MouseEvent
 from numpy.testing import assert_allclose, assert_array_equal
 
-from pullin import Fate, Params, find_orbit, scan, section_orbits
-from pullin.basins import basins
+from pullin import AttractorMapper, Fate, Params, find_orbit, scan, section_orbits
+from pullin.integrate.ensemble import section_points
 from pullin.orbits import OrbitKind, recurrence_period
 from pullin.widgets import BoundsExplorer, Debouncer, MapExplorer, SectionExplorer
+from pullin.widgets.base import READOUT_FORMAT, CachedView, DampingControl
 
 
 def _pixels(explorer) -> np.ndarray:
@@ -19,9 +20,20 @@ def _pixels(explorer) -> np.ndarray:
     return np.asarray(explorer.canvas.buffer_rgba()).copy()
 
 
-def _mouse(explorer, name, x, y):
+def _mouse(explorer, name, x, y, **options):
     px, py = explorer.ax.transData.transform((x, y))
-    MouseEvent(name, explorer.canvas, px, py, button=1)._process()
+    MouseEvent(name, explorer.canvas, px, py, button=1, **options)._process()
+
+
+def _click(explorer, x, y):
+    _mouse(explorer, "button_press_event", x, y)
+    _mouse(explorer, "button_release_event", x, y)
+
+
+def _inside(ax, points) -> bool:
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    x, y = np.asarray(points).T
+    return bool(np.all((x0 < x) & (x < x1) & (y0 < y) & (y < y1)))
 
 
 def test_debouncer_coalesces_calls_in_a_running_loop():
@@ -159,7 +171,8 @@ def test_map_explorer_basins_find_the_t_and_3t_attractors(paper):
     assert ex.names[:2] == ("T", "3T")
     atts = ex.attractors(ex.params)
     X, V = np.meshgrid(np.linspace(-0.4, 0.55, 16), np.linspace(-0.4, 0.4, 16))
-    res = basins(ex.params, X, V, atts, 400)
+    res = AttractorMapper(ex.params, 400, attractors=atts, discover=0).basins_of_attraction(X, V)
+    assert res.names == ex.names
     assert_array_equal(ex.data, res.label)
     assert sum(ex.fractions.values()) == pytest.approx(1.0)
     assert ex.fractions["T"] > 0.3 and ex.fractions["3T"] > 0.05
@@ -211,3 +224,155 @@ def test_map_explorer_quantity_toggle_and_bounded_caches(paper):
     for k in range(40):  # each new parameter value is cached, the oldest dropped
         ex._attractor_cache[paper.replace(c=0.001 * (k + 1))] = []
     assert len(ex._attractor_cache) == 32
+
+
+def test_damping_control_is_logarithmic_down_to_1e_7_with_a_zero_toggle(paper):
+    ex = SectionExplorer(paper, seeds=4, periods=20, overlay=())
+    control = ex.controls["c"]
+    assert isinstance(control, DampingControl) and control.value == 0.0 and control.zero.value
+    assert control.slider.disabled  # c = 0: the slider waits
+    assert 10**control.slider.min == pytest.approx(1e-7) and control.slider.base == 10
+    redraws = ex.redraws
+    control.value = 1e-5  # the 4T to 10T folds lie between 1e-4 and 1e-5
+    assert ex.params.c == 1e-5 and control.slider.value == 1e-5 and not control.zero.value
+    assert ex.redraws == redraws + 1 and "c = 1e-05" in ex.ax.get_title()
+    control.slider.value = 1e-7  # the front end moves the slider to its left end
+    assert ex.params.c == 1e-7
+    control.zero.value = True  # the toggle: c = 0 exactly, the slider keeps its place
+    assert ex.params.c == 0.0 and control.slider.disabled and control.slider.value > 0
+    control.zero.value = False
+    assert ex.params.c == 1e-7
+    control.value = 0.0
+    assert control.zero.value and ex.params.c == 0.0
+    with pytest.raises(ValueError, match=r"c = 0.5 is out of range of its slider: c = 0 or"):
+        control.value = 0.5
+    with pytest.raises(ValueError, match=r"c = 0.5 is out of range of its slider"):
+        SectionExplorer(paper.replace(c=0.5), seeds=2)
+
+
+def test_readouts_have_no_trailing_zeros(paper):
+    """A d3 format without a type trims insignificant zeros (".4g" shows 0.005000)."""
+    ex = MapExplorer(paper, resolution=8, periods=10)
+    assert READOUT_FORMAT == ".4"
+    for name in ("omega", "alpha", "Vd", "f"):
+        assert ex.controls[name].readout_format == READOUT_FORMAT
+    assert not ex.controls["c"].slider.readout_format[-1].isalpha()
+    bounds = BoundsExplorer(periods=2)
+    assert all(
+        c.readout_format == READOUT_FORMAT
+        for c in bounds.controls.values()
+        if hasattr(c, "readout_format") and not isinstance(c.value, int)
+    )
+    # the amplitude/basins toggle sits in one row, not stacked
+    layout = ex.controls["quantity"].layout
+    assert layout.flex_flow == "row nowrap" and ex.controls["quantity"].style.button_width
+
+
+def test_section_view_frames_the_overlays_and_keeps_a_user_zoom(paper):
+    ex = SectionExplorer(paper.replace(omega=1.21), seeds=8, periods=40, overlay=(3,))
+    ex.controls["omega"].value = 1.25  # the seed orbits shrink; the 3T overlay stays in frame
+    overlay = np.concatenate([o.points for o in ex.overlaid[3]])
+    assert len(overlay) and _inside(ex.ax, overlay) and _inside(ex.ax, ex.section_points)
+    # a zoom box with ipympl's toolbar, as a user draws it
+    toolbar = ex.canvas.toolbar
+    ex.canvas.draw()  # the constrained layout settles (the events' pixels are computed now)
+    toolbar.zoom()
+    _mouse(ex, "button_press_event", 0.0, -0.05)
+    _mouse(ex, "motion_notify_event", 0.1, 0.05, buttons={MouseButton.LEFT})
+    _mouse(ex, "button_release_event", 0.1, 0.05)
+    toolbar.zoom()
+    zoomed = (*ex.ax.get_xlim(), *ex.ax.get_ylim())
+    assert_allclose(zoomed, (0.0, 0.1, -0.05, 0.05), atol=2e-3)
+    assert ex.launched == []  # a zoom box is no click
+    ex.controls["omega"].value = 1.3  # a redraw keeps the view the user chose
+    assert_allclose((*ex.ax.get_xlim(), *ex.ax.get_ylim()), zoomed)
+    ex.launch(0.05, 0.0)
+    assert_allclose((*ex.ax.get_xlim(), *ex.ax.get_ylim()), zoomed)
+    toolbar.home()  # home: the full view of what is drawn now
+    assert _inside(ex.ax, np.concatenate([o.points for o in ex.overlaid[3]]))
+    assert _inside(ex.ax, ex.section_points)
+    ex.ax.set_xlim(0.0, 0.05)
+    ex.full_button.click()
+    assert_allclose((*ex.ax.get_xlim(), *ex.ax.get_ylim()), ex._auto_view)
+    ex.controls["omega"].value = 1.25  # and the view follows the redraws again
+    assert _inside(ex.ax, np.concatenate([o.points for o in ex.overlaid[3]]))
+
+
+def test_a_click_on_the_basin_map_launches_an_orbit_and_names_its_label(paper):
+    ex = MapExplorer(paper.replace(c=0.005), resolution=16, periods=400, quantity="basins")
+    computed = len(ex._map_cache)
+    centre = ex.attractors(ex.params)[0].orbit.points[0]  # the T orbit
+    _click(ex, *centre)
+    assert ex.launched == pytest.approx(tuple(centre))
+    assert "settles on T (captured in period" in ex.launch_report
+    assert ex.launch_report in ex.status.value and len(ex._map_cache) == computed
+    assert_allclose(ex.launch_artist.get_xdata()[0], centre[0])
+    _click(ex, 0.5, 0.38)  # near the plate, fast: pulls in
+    assert "PULL_IN in period" in ex.launch_report
+    ex.controls["c"].value = 0.0  # no attractor: a bounded start stays unsettled
+    _click(ex, *centre)
+    assert "UNSETTLED after 400 periods" in ex.launch_report
+    ex.clear_button.click()
+    assert ex.launched is None and len(ex.launch_artist.get_xdata()) == 0
+
+
+def test_the_cursor_readout_names_labels_not_codes(paper):
+    ex = MapExplorer(paper.replace(c=0.005), resolution=16, periods=400, quantity="basins")
+    seen = set()
+    for i in range(0, 16, 2):
+        for j in range(0, 16, 2):  # the centre of pixel (i, j) of the image
+            x, v = -0.4 + (j + 0.5) * 0.95 / 16, -0.4 + (i + 0.5) * 0.8 / 16
+            _mouse(ex, "motion_notify_event", x, v)
+            readout = ex.canvas._message.splitlines()[-1]  # what ipympl's footer shows
+            assert readout == f"[{ex.names[ex.data[i, j]]}]"
+            seen.add(readout)
+    assert {"[T]", "[3T]", "[PULL_IN]"} <= seen
+    ex.controls["quantity"].value = "amplitude"
+    _mouse(ex, "motion_notify_event", 0.0, 0.0)
+    assert ex.canvas._message.splitlines()[-1].startswith("[BOUNDED, max |x| = ")
+    _mouse(ex, "motion_notify_event", 0.52, 0.38)
+    assert ex.canvas._message.splitlines()[-1] == "[PULL_IN]"
+    _click(ex, 0.0, 0.0)
+    res = scan(ex.params, [0.0], [0.0], 400)
+    assert f"BOUNDED for 400 periods, max |x| = {res.amplitude[0]:.4g}" in ex.launch_report
+
+
+def test_explorers_start_from_a_cached_view_and_say_so(paper):
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 16), np.linspace(-0.4, 0.4, 16))
+    stored = scan(paper, X, V, 40)
+    view = CachedView("paper-scale map (16^2, 40 periods)", paper, 40, (-0.4, 0.55), (-0.4, 0.4), 16, stored)
+    ex = MapExplorer(paper.replace(omega=1.2), resolution=8, periods=20, cached=view)
+    assert ex.params == paper and ex.showing_cached and not ex._map_cache  # nothing computed
+    assert_array_equal(ex.data, np.where(stored.fate == Fate.BOUNDED, stored.amplitude, np.nan))
+    assert "paper-scale map (16^2, 40 periods) from the cache" in ex.status.value
+    assert "40 periods, 16x16" in ex.ax.get_title()
+    ex.controls["omega"].value = 1.25  # a change recomputes at the explorer's own size
+    assert ex.data.shape == (8, 8) and "from the cache" not in ex.status.value
+    ex.controls["omega"].value = 1.3
+    assert ex.showing_cached and ex.data.shape == (16, 16)
+
+    missing = CachedView("paper-scale map (500^2, 5000 periods)", paper, 5000, (-0.4, 0.55), (-0.4, 0.4), 500, None)
+    ex = MapExplorer(paper.replace(omega=1.2), resolution=8, periods=20, cached=missing)
+    assert ex.params.omega == 1.2 and ex.data.shape == (8, 8)
+    assert (
+        "not cached: run `make figures` for the paper-scale map (500^2, 5000 periods); "
+        "showing 8^2 computed now"
+    ) in ex.status.value
+
+    basins = AttractorMapper(paper.replace(c=0.005), 300, discover=0).basins_of_attraction(X, V)
+    view = CachedView("basins", paper.replace(c=0.005), 300, (-0.4, 0.55), (-0.4, 0.4), 16, basins)
+    ex = MapExplorer(paper, resolution=8, periods=20, quantity="basins", cached=view)
+    assert ex.names == basins.names and ex.showing_cached
+    centre = basins.centres[0]
+    _click(ex, *centre)  # the cached map's attractors, at its horizon
+    assert "settles on T" in ex.launch_report and ex._cached_mapper.periods == 300
+
+    x0 = np.linspace(-0.45, 0.6, 8)
+    section = section_points(paper, x0, 0 * x0, 50)
+    view = CachedView("paper-scale section (8 orbits, 50 periods)", paper, 50, (-0.45, 0.6), None, 8, section)
+    ex = SectionExplorer(paper.replace(omega=1.25), seeds=4, periods=20, overlay=(), cached=view)
+    assert ex.params == paper and "for 50 periods" in ex.ax.get_title()
+    assert_array_equal(ex.section_points, section.points)
+    assert "paper-scale section (8 orbits, 50 periods) from the cache" in ex.status.value
+    ex.controls["periods"].value = 30
+    assert len(ex.section_points) <= 4 * 31 and "from the cache" not in ex.status.value

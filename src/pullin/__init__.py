@@ -28,13 +28,13 @@ run_ensemble         the driver behind them, with a per-chunk hook (``EnsembleSt
 
 Periodic orbits (``pullin.orbits``)
 ===================================
-find_orbit           an nT orbit by multiple-shooting Newton (a ``PeriodicOrbit``)
+find_orbit           an nT orbit by multiple-shooting Newton (a ``PeriodicOrbit``, its ``OrbitKind``)
 central_orbit        the central T orbit, continued from the averaged equilibrium near rest
 symmetric_orbits     every symmetric nT orbit of the c = 0 map
 continue_orbit       a branch in c or omega, through folds (a ``Branch``)
 critical_damping     the fold c* of an nT orbit (a ``Fold``)
 fold_curve           a fold followed in omega
-damping_threshold    a row of section 4's table of c* (fold, procedure, confirmation)
+damping_threshold    a row of section 4's table of c* (a ``DampingThreshold``)
 OrbitNotFound        raised when an orbit asked for cannot be found
 
 Basins and integrity
@@ -42,7 +42,7 @@ Basins and integrity
 AttractorMapper      the basin mapper: attractors, labels, discovery (a ``BasinResult``)
 attractor            capture ellipses around a stable orbit (an ``Attractor``)
 gim, integrity_factor, lim   dynamical integrity of a safe set (``pullin.integrity``)
-safety_atlas         the (omega, f) atlas as dask tasks (``pullin.atlas``)
+safety_atlas         the (omega, f) atlas as dask tasks, each tile an ``AtlasSpec`` grid
 
 Sections 2-3 (``pullin.bounds``, ``pullin.pull_in``)
 ====================================================

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numba
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._extras import require
 from .cache import cache_path, cached
@@ -78,8 +79,8 @@ def missing_tiles(spec: AtlasSpec, omegas, fs, cache_dir: str) -> list[tuple[flo
 
 def safety_atlas(
     spec: AtlasSpec,
-    omegas,
-    fs,
+    omegas: ArrayLike,
+    fs: ArrayLike,
     cache_dir: str | os.PathLike,
     *,
     scheduler_address: str | None = None,
@@ -89,7 +90,27 @@ def safety_atlas(
     """The atlas over omegas x fs (arrays shaped (len(omegas), len(fs))), its tiles run as
     dask tasks: on the scheduler at ``scheduler_address``, or on a LocalCluster of
     ``n_workers`` single-threaded worker processes started (and closed) here. Each task's
-    scan uses numba's threads (``threads_per_task``, default all cores of its machine)."""
+    scan uses numba's threads (``threads_per_task``, default all cores of its machine).
+    Parameters
+    ----------
+    spec : AtlasSpec
+        The fixed model, grid and horizon.
+    omegas, fs : 1-d arrays
+        The forcing plane.
+    cache_dir : path
+        Where the tiles are cached.
+    scheduler_address : str, optional
+        An existing dask scheduler.
+    n_workers : int
+        Workers of the LocalCluster started otherwise.
+    threads_per_task : int, optional
+        numba threads per task.
+
+    Returns
+    -------
+    dict of 2-d arrays
+        safe_fraction, integrity_radius, pull_in_fraction, escaped_fraction.
+    """
     (distributed,) = require("paper", "dask.distributed")
     Client, LocalCluster = distributed.Client, distributed.LocalCluster
 

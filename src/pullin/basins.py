@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .fates import Fate
-from .integrate.ensemble import EnsembleState, run_ensemble, scan, section_orbits
+from .integrate.ensemble import EnsembleState, ensemble_engine, run_ensemble, scan, section_orbits
 from .integrate.flow import map_jacobian
 from .integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int
 from .model import Params
@@ -72,7 +72,21 @@ def _adapted_basis(jac: np.ndarray) -> np.ndarray:
 
 def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attractor:
     """Build the capture ellipses of a stable orbit (raises ValueError if it is not stable or
-    no radius down to 1e-7 passes the contraction check)."""
+    no radius down to 1e-7 passes the contraction check).
+    Parameters
+    ----------
+    name : str
+        The label it gives its basin.
+    orbit : PeriodicOrbit
+        A stable orbit at c > 0.
+    samples : int
+        Points per circle of the contraction check.
+
+    Returns
+    -------
+    Attractor
+        The orbit with its capture ellipses.
+    """
     if not orbit.stable or orbit.params.c <= 0:
         raise ValueError(f"{name}: a capture region needs an attracting orbit (c > 0, |mu| < 1)")
     n, params, N, scheme = orbit.period, orbit.params, orbit.steps_per_period, orbit.scheme
@@ -151,7 +165,9 @@ class BasinResult:
         return float(self.settle_period[captured].mean()) if captured.any() else math.nan
 
 
-def _label(params, x0, v0, attractors, periods, N, scheme, early, progress) -> BasinResult:
+def _label(
+    params, x0, v0, attractors, periods, N, scheme, early, progress, backend="cpu"
+) -> BasinResult:
     """One labelling pass (no discovery)."""
     settle = None
 
@@ -185,6 +201,7 @@ def _label(params, x0, v0, attractors, periods, N, scheme, early, progress) -> B
         chunk=CHECK_EVERY if early else periods,
         hook=capture if early else None,
         desc="basins",
+        backend=backend,
     )
     shape = res.fate.shape
     fate, x, v = res.fate.ravel(), res.x.ravel(), res.v.ravel()
@@ -239,6 +256,9 @@ class AttractorMapper:
     early : bool
         Stop a start as soon as its fate is certain (default), or integrate every bounded start
         to the horizon (the reference of the benchmark).
+    backend : str
+        Where the labelling integrates: "cpu" or "cuda" (``scan``'s backends); finding and
+        discovering attractors stays on the CPU.
     """
 
     params: Params
@@ -251,6 +271,7 @@ class AttractorMapper:
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD
     scheme: str = DEFAULT_SCHEME
     early: bool = True
+    backend: str = "cpu"
     discovered: list[Attractor] = field(default_factory=list, init=False)
 
     def __post_init__(self) -> None:
@@ -258,6 +279,7 @@ class AttractorMapper:
             raise TypeError(f"params must be a pullin.Params, got {type(self.params).__name__}")
         self.periods = check_int("periods", self.periods, 1)
         self.discover = check_int("discover", self.discover, 0)
+        ensemble_engine(self.backend)  # an unknown backend, or no GPU, fails here
         if self.attractors is None:
             self.attractors = find_attractors(
                 self.params,
@@ -285,12 +307,12 @@ class AttractorMapper:
         then, if anything new was found, those starts labelled again with every attractor."""
         N, scheme = self.steps_per_period, self.scheme
         known = list(self.attractors)
-        res = _label(self.params, x0, v0, known, self.periods, N, scheme, self.early, progress)
+        res = _label(
+            self.params, x0, v0, known, self.periods, N, scheme, self.early, progress, self.backend
+        )
         if not self.discover or not np.any(res.mask("UNSETTLED")):
             return res
-        found = discover(
-            self.params, res, known, max_period=self.max_period, samples=self.discover
-        )
+        found = discover(self.params, res, known, max_period=self.max_period, samples=self.discover)
         if not found:
             return res
         self.discovered.extend(found)
@@ -307,6 +329,7 @@ class AttractorMapper:
             scheme,
             self.early,
             False,
+            self.backend,
         )
         names = again.names
         old = np.array([names.index(name) for name in res.names])

@@ -43,7 +43,19 @@ class Theorem21:
 def theorem_2_1(h: Callable[[np.ndarray], np.ndarray], V_m: float, V_M: float) -> Theorem21:
     """Theorem 2.1 for x'' + C x' + h(x) = V(t)^2/(1 - x)^2 with V_m = min|V|, V_M = max|V|:
     a periodic solution exists if h(x) = V_M^2/(1-x)^2 has a root in [0, 1); none exists if
-    h(x) = V_m^2/(1-x)^2 has no root in (-inf, 1) while h has one there."""
+    h(x) = V_m^2/(1-x)^2 has no root in (-inf, 1) while h has one there.
+    Parameters
+    ----------
+    h : callable
+        The restoring force on (-inf, 1], vectorised.
+    V_m, V_M : float
+        min and max of |V(t)|, 0 <= V_m <= V_M.
+
+    Returns
+    -------
+    Theorem21
+        The verdict and the roots it rests on.
+    """
     if not 0 <= V_m <= V_M or not math.isfinite(V_M):
         raise ValueError(f"V_m = {V_m}, V_M = {V_M} are out of range: 0 <= V_m <= V_M < inf")
     everywhere = np.concatenate([_LEFT, _RIGHT])
@@ -64,7 +76,17 @@ def a_alpha(alpha: float) -> float:
     [0, min(1, 1/alpha)], attained at x_1 = (3 + 2 alpha - mu)/(8 alpha), mu^2 = 4a^2 - 4a + 9.
 
     Evaluated as 4 (1 - a)^2 (5 - 2a + mu) / ((2a + 3 + mu)(mu + 3 - 6a)^2) for a < 1 (the same
-    expression with the cancellations of eq. 3.3 removed), so that a -> 0 gives 4/27."""
+    expression with the cancellations of eq. 3.3 removed), so that a -> 0 gives 4/27.
+    Parameters
+    ----------
+    alpha : float
+        Graphene's nonlinearity, alpha >= 0.
+
+    Returns
+    -------
+    float
+        A_alpha; 4/27 at alpha = 0.
+    """
     if not alpha >= 0 or not math.isfinite(alpha):
         raise ValueError(f"alpha = {alpha} is out of range: 0 <= alpha < inf")
     mu = math.sqrt(4 * alpha**2 - 4 * alpha + 9)
@@ -112,7 +134,17 @@ def sknw19_lambda_squared(alpha: float) -> float:
     Computed from its derivation: the energy x^2/2 - alpha x^3/3 = lambda^2 x/(1 - x) has a
     turning point iff lambda^2 <= max q, q(x) = (x/2 - alpha x^2/3)(1 - x), the maximum being at
     x* = 1/(b + sqrt(b^2 - 2 alpha)), b = 1 + 2 alpha/3. The paper's printed closed form equals
-    it (tests); a -> 0 gives 1/8."""
+    it (tests); a -> 0 gives 1/8.
+    Parameters
+    ----------
+    alpha : float
+        Graphene's nonlinearity, alpha >= 0.
+
+    Returns
+    -------
+    float
+        The bound on lambda^2; 1/8 at alpha = 0.
+    """
     if not alpha >= 0 or not math.isfinite(alpha):
         raise ValueError(f"alpha = {alpha} is out of range: 0 <= alpha < inf")
     b = 1 + 2 * alpha / 3
@@ -122,7 +154,19 @@ def sknw19_lambda_squared(alpha: float) -> float:
 
 def pull_in_sufficient_lambda(alpha: float, delta: float) -> float:
     """The pull-in lemma (section 3.2): lambda > sqrt(1 + alpha)/(1 - delta) forces pull-in
-    from x(0) >= 0, x'(0) >= 0. It needs |delta| < 1."""
+    from x(0) >= 0, x'(0) >= 0. It needs |delta| < 1.
+    Parameters
+    ----------
+    alpha : float
+        Graphene's nonlinearity, alpha >= 0.
+    delta : float
+        V_ac / V_dc, |delta| < 1.
+
+    Returns
+    -------
+    float
+        sqrt(1 + alpha) / (1 - delta).
+    """
     if not abs(delta) < 1:
         raise ValueError(f"delta = {delta} is out of range: the pull-in lemma needs |delta| < 1")
     if not alpha >= 0:
@@ -145,7 +189,21 @@ def free_period(alpha: float, lam: float, nodes: int = 64) -> float:
     x = x_max sin^2(theta) the integrand 2 sqrt(2 (1 - x) / r(x)), r the divided difference
     (q(x_max) - q(x)) / (x_max - x), is smooth: Gauss-Legendre with ``nodes`` nodes.
     Needs lambda^2 < sknw19_lambda_squared(alpha) (otherwise the plate pulls in); -> 2 pi as
-    lambda -> 0."""
+    lambda -> 0.
+    Parameters
+    ----------
+    alpha : float
+        Graphene's nonlinearity, alpha >= 0.
+    lam : float
+        The constant voltage, 0 < lam^2 < SKNW19's bound.
+    nodes : int
+        Gauss-Legendre nodes.
+
+    Returns
+    -------
+    float
+        The period of the motion from rest.
+    """
     alpha = _check_alpha(alpha)
     lam2_max = sknw19_lambda_squared(alpha)
     if not 0 < lam * lam < lam2_max:
@@ -167,7 +225,19 @@ def free_period(alpha: float, lam: float, nodes: int = 64) -> float:
 
 def upper_amplitude_bound(alpha: float, V_m: float) -> float:
     """Lemma 3.2 (eq. ine:2): a periodic solution with max x >= 0 has
-    max x <= min(1/alpha, 1 - 2 V_m sqrt(alpha)); otherwise max x <= -1/alpha (eq. ine:1)."""
+    max x <= min(1/alpha, 1 - 2 V_m sqrt(alpha)); otherwise max x <= -1/alpha (eq. ine:1).
+    Parameters
+    ----------
+    alpha : float
+        Graphene's nonlinearity, alpha >= 0.
+    V_m : float
+        min |V(t)| >= 0.
+
+    Returns
+    -------
+    float
+        The bound on max x of a periodic solution with max x >= 0.
+    """
     alpha = _check_alpha(alpha)
     if not V_m >= 0:
         raise ValueError(f"V_m = {V_m} is out of range: V_m >= 0")
@@ -185,7 +255,25 @@ def range_bound(
     Carried out, the second factor is sqrt(T) times the paper's (e5, e6): the correct bound is
     (T/(2c)) min{(alpha V_M/(alpha - 1))^2 [alpha > 1 only], (V_M/V_m)^2/(4 alpha)}. The
     printed eq. (ine:4) has sqrt(T)/(2c) and keeps the alpha/(alpha - 1) term for alpha < 1,
-    where x <= 1/alpha bounds nothing; ``printed=True`` returns the printed expression."""
+    where x <= 1/alpha bounds nothing; ``printed=True`` returns the printed expression.
+    Parameters
+    ----------
+    alpha : float
+        Graphene's nonlinearity, alpha >= 0.
+    V_m, V_M : float
+        min and max of |V(t)|, 0 < V_m <= V_M.
+    period : float
+        T.
+    c : float
+        The damping, c > 0.
+    printed : bool
+        Return the paper's printed expression instead of the corrected one.
+
+    Returns
+    -------
+    float
+        The bound on max x - min x (inf at alpha = 0).
+    """
     alpha = _check_alpha(alpha)
     if not (0 < V_m <= V_M and c > 0 and period > 0):
         raise ValueError(
@@ -215,7 +303,19 @@ class Finding:
 def findings(params: Params, x0: float = 0.0, v0: float = 0.0) -> list[Finding]:
     """Each analytic result of sections 2-3 applied to ``params`` and the initial condition
     (x0, v0): Theorem 2.1, Theorem 3.1, SKNW19, the pull-in lemma, the lemma T >= pi, Lemma 3.2
-    and Lemma 3.3 (corrected; see ``range_bound``). The bounds explorer shows this list."""
+    and Lemma 3.3 (corrected; see ``range_bound``). The bounds explorer shows this list.
+    Parameters
+    ----------
+    params : Params
+        The model.
+    x0, v0 : float
+        The initial condition (some results speak of the motion from rest).
+
+    Returns
+    -------
+    list of Finding
+        One per result, in the order above.
+    """
     p = params
     V_m, V_M = p.V_min, p.V_max
     graphene = p.cubic == 0

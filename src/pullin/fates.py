@@ -131,7 +131,21 @@ def fate_rule(
     """The labelling rule of ``params`` (cached per Params). ``pull_in_x`` moves the pull-in
     check (it stays a proof: the velocity certificate then applies, with a = max h on
     [pull_in_x, 1], unless the trap of V_m > 0 lies below it); ``escape_x`` (< 0) moves the
-    escape check, which must stay inside the proved trap."""
+    escape check, which must stay inside the proved trap.
+    Parameters
+    ----------
+    params : Params
+        The model.
+    pull_in_x : float, optional
+        Where the pull-in check starts, 0 < pull_in_x < 1.
+    escape_x : float, optional
+        Where the escape check starts, at most the automatic (proved) value.
+
+    Returns
+    -------
+    FateRule
+        The rule and the proof it rests on.
+    """
     if not isinstance(params, Params):
         raise TypeError(f"params must be a pullin.Params, got {type(params).__name__}")
     rule = _automatic_rule(params)

@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.ndimage import distance_transform_edt
 
 from .basins import AttractorMapper
@@ -59,8 +60,24 @@ def distance_to_unsafe(mask, xs, vs) -> np.ndarray:
     return distance_transform_edt(padded, sampling=(dv, dx))[1:-1, 1:-1]
 
 
-def gim(mask, xs, vs, reference_area: float | None = None) -> float:
-    """Safe area (cells x cell area) over ``reference_area`` (default: the grid's area)."""
+def gim(
+    mask: np.ndarray, xs: ArrayLike, vs: ArrayLike, reference_area: float | None = None
+) -> float:
+    """Safe area (cells x cell area) over ``reference_area`` (default: the grid's area).
+    Parameters
+    ----------
+    mask : (len(vs), len(xs)) bool array
+        The safe set on the grid.
+    xs, vs : 1-d arrays
+        The grid's axes, equally spaced.
+    reference_area : float, optional
+        Default: the grid's area.
+
+    Returns
+    -------
+    float
+        The global integrity measure.
+    """
     mask, dx, dv = _check(mask, xs, vs)
     area = float(mask.sum()) * dx * dv
     ref = mask.size * dx * dv if reference_area is None else float(reference_area)
@@ -69,10 +86,26 @@ def gim(mask, xs, vs, reference_area: float | None = None) -> float:
     return area / ref
 
 
-def integrity_factor(mask, xs, vs, reference_radius: float | None = None) -> float:
+def integrity_factor(
+    mask: np.ndarray, xs: ArrayLike, vs: ArrayLike, reference_radius: float | None = None
+) -> float:
     """Radius of the largest disc inside the safe basin over ``reference_radius`` (none: the
     raw radius in phase-space units): the largest distance of a safe cell centre to an unsafe
-    one, exact on the grid and within one cell spacing of the continuum value."""
+    one, exact on the grid and within one cell spacing of the continuum value.
+    Parameters
+    ----------
+    mask : (len(vs), len(xs)) bool array
+        The safe set on the grid.
+    xs, vs : 1-d arrays
+        The grid's axes, equally spaced.
+    reference_radius : float, optional
+        Divide by it (default: the raw radius).
+
+    Returns
+    -------
+    float
+        The integrity factor.
+    """
     dist = distance_to_unsafe(mask, xs, vs)
     radius = float(dist.max()) if dist.size else 0.0
     if reference_radius is None:
@@ -82,10 +115,32 @@ def integrity_factor(mask, xs, vs, reference_radius: float | None = None) -> flo
     return radius / float(reference_radius)
 
 
-def lim(mask, xs, vs, attractor, reference_radius: float | None = None) -> float:
+def lim(
+    mask: np.ndarray,
+    xs: ArrayLike,
+    vs: ArrayLike,
+    attractor: tuple[float, float],
+    reference_radius: float | None = None,
+) -> float:
     """Radius of the largest disc centred on ``attractor`` (x, v) inside the basin ``mask``
     (the distance from the attractor's cell to the nearest cell outside the basin); 0 if the
-    attractor's cell is not in the basin."""
+    attractor's cell is not in the basin.
+    Parameters
+    ----------
+    mask : (len(vs), len(xs)) bool array
+        The basin on the grid.
+    xs, vs : 1-d arrays
+        The grid's axes, equally spaced.
+    attractor : (float, float)
+        The point (x, v), inside the grid.
+    reference_radius : float, optional
+        Divide by it (default: the raw radius).
+
+    Returns
+    -------
+    float
+        The local integrity measure.
+    """
     mask, _, _ = _check(mask, xs, vs)
     xs, vs = np.asarray(xs, dtype=float), np.asarray(vs, dtype=float)
     x, v = attractor

@@ -30,7 +30,21 @@ class RestFates:
 def fates_from_rest(
     params: Iterable[Params], periods: int, *, steps_per_period: int = DEFAULT_STEPS_PER_PERIOD
 ) -> RestFates:
-    """The trajectory from rest for each Params, over ``periods`` periods (``RestFates``)."""
+    """The trajectory from rest for each Params, over ``periods`` periods (``RestFates``).
+    Parameters
+    ----------
+    params : iterable of Params
+        The parameter sets.
+    periods : int
+        The horizon.
+    steps_per_period : int
+        The discretisation.
+
+    Returns
+    -------
+    RestFates
+        Fate and exit period per parameter set.
+    """
     params = tuple(params)
     fates, exits = [], []
     for p in params:
@@ -60,7 +74,29 @@ def pull_in_voltage(
     cos omega t). ``grid`` equally spaced voltages locate the first pull-in; bisection between
     it and the bounded voltage before it refines it to ``rtol``. Returns inf when no voltage
     up to lam_max pulls in. (Where pull-in is not monotone in lambda the grid spacing bounds
-    what is resolved; the operational diagrams show the full fate map.)"""
+    what is resolved; the operational diagrams show the full fate map.)
+    Parameters
+    ----------
+    alpha, delta, omega, c : float
+        The model with V = lambda (1 + delta cos omega t).
+    periods : int
+        The horizon.
+    lam_max : float
+        The largest voltage tried.
+    grid : int
+        Voltages of the first search.
+    rtol : float
+        Relative tolerance of the bisection.
+    cubic : float
+        The optional cubic term of h.
+    steps_per_period : int
+        The discretisation.
+
+    Returns
+    -------
+    float
+        The pull-in voltage, or inf.
+    """
     grid = check_int("grid", grid, 2)
     periods = check_int("periods", periods, 1)
     if not lam_max > 0 or not math.isfinite(lam_max):

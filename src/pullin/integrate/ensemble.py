@@ -23,6 +23,7 @@ PROGRESS_WORK = 2e9
 CALL_SECONDS = 0.25
 FIRST_CHUNK_STEPS = 5e6  # trajectory-steps of the first kernel call (then CALL_SECONDS)
 FIRST_HOOK_CODE = 3  # fate codes a hook may set to end trajectories (below: Fate)
+BACKENDS = ("cpu", "cuda")
 
 
 @dataclass(frozen=True)
@@ -111,6 +112,19 @@ def initial_conditions(x0, v0) -> tuple[np.ndarray, np.ndarray]:
     return x0, v0
 
 
+def ensemble_engine(backend: str = "cpu", record: bool = False) -> Callable[..., None]:
+    """The kernel of ``backend``, with ``kernels.ensemble_kernel``'s arguments: that kernel for
+    "cpu"; for "cuda" ``cuda.cuda_ensemble`` (numba.cuda is imported only then), once it is
+    known to run here (one clear error if there is no GPU, nor the simulator, or ``record``)."""
+    if not isinstance(backend, str) or backend not in BACKENDS:
+        raise ValueError(f"backend = {backend!r} is unknown: choose one of {list(BACKENDS)}")
+    if backend == "cpu":
+        return ensemble_kernel
+    from . import cuda
+
+    return cuda.ensemble_function(record)
+
+
 def run_ensemble(
     params: Params,
     x0,
@@ -126,6 +140,7 @@ def run_ensemble(
     chunk: int | None = None,
     hook: ChunkHook | None = None,
     desc: str = "scan",
+    backend: str = "cpu",
 ) -> tuple[ScanResult, np.ndarray | None]:
     """The ensemble loop behind ``scan``, ``section_orbits`` and the basin mapper.
 
@@ -134,7 +149,34 @@ def run_ensemble(
     within a second and the progress bar moves; the results do not depend on the chunks.
     ``hook(state)`` (``EnsembleState``), if given, runs before the first chunk and after each.
     With ``record`` the section states of every trajectory come back as an (n, periods + 1, 2)
-    array (rows after a trajectory's fate are left unset); else None."""
+    array (rows after a trajectory's fate are left unset); else None.
+    Parameters
+    ----------
+    params : Params
+        The model.
+    x0, v0 : array_like
+        Initial conditions (broadcast).
+    periods : int
+        The horizon.
+    steps_per_period, scheme, pull_in_x, escape_x, progress
+        As for ``scan``.
+    record : bool
+        Return every section state.
+    chunk : int, optional
+        Periods per kernel call (default: timed).
+    hook : ChunkHook, optional
+        Called with the ``EnsembleState`` before the first chunk and after each.
+    desc : str
+        The progress bar's label.
+    backend : str
+        "cpu", or "cuda" for an NVIDIA GPU (``pullin.integrate.cuda``; no ``record`` there).
+
+    Returns
+    -------
+    (ScanResult, ndarray or None)
+        The result and, with ``record``, the section states.
+    """
+    kernel = ensemble_engine(backend, record)
     if not isinstance(params, Params):
         raise TypeError(f"params must be a pullin.Params, got {type(params).__name__}")
     periods = check_int("periods", periods, 1)
@@ -169,7 +211,7 @@ def run_ensemble(
                 break
             k = min(k, periods - done)
             started = time.perf_counter()
-            ensemble_kernel(
+            kernel(
                 x,
                 v,
                 amp,
@@ -224,6 +266,7 @@ def scan(
     pull_in_x: float | None = None,
     escape_x: float | None = None,
     progress: bool | None = None,
+    backend: str = "cpu",
 ) -> ScanResult:
     """Integrate every initial condition over ``periods`` forcing periods, in parallel.
 
@@ -244,6 +287,9 @@ def scan(
         Move the fate checks (``fates.fate_rule``; both stay proofs).
     progress : bool, optional
         Show a tqdm bar (default: only for long scans).
+    backend : str
+        "cpu" (tiles of trajectories on the cores) or "cuda" (one GPU thread per start, the same
+        arithmetic: ``pullin.integrate.cuda``; needs pullin's gpu extra and an NVIDIA GPU).
 
     Returns
     -------
@@ -260,6 +306,7 @@ def scan(
         pull_in_x=pull_in_x,
         escape_x=escape_x,
         progress=progress,
+        backend=backend,
     )
     return result
 
@@ -267,7 +314,23 @@ def scan(
 def stroboscopic_map(params: Params, x, v, n: int = 1, **options) -> ScanResult:
     """P^n on arrays of points: ``scan(params, x, v, n, **options)``; its ``x``, ``v`` are the
     images, and starts that pull in or escape before t = nT keep their last section state with
-    the ``fate`` that says so."""
+    the ``fate`` that says so.
+    Parameters
+    ----------
+    params : Params
+        The model.
+    x, v : array_like
+        The points.
+    n : int
+        Periods.
+    **options
+        Those of ``scan``.
+
+    Returns
+    -------
+    ScanResult
+        ``x``, ``v``: the images; ``fate``.
+    """
     return scan(params, x, v, n, **options)
 
 
@@ -283,7 +346,23 @@ class Orbit:
 
 def section_orbits(params: Params, x0, v0, periods: int, **options) -> list[Orbit]:
     """Orbits of P from a handful of initial conditions (1-d arrays), for section plots.
-    ``options`` are those of ``scan``."""
+    ``options`` are those of ``scan``.
+    Parameters
+    ----------
+    params : Params
+        The model.
+    x0, v0 : 1-d arrays
+        The starts.
+    periods : int
+        Section points per orbit.
+    **options
+        Those of ``scan``.
+
+    Returns
+    -------
+    list of Orbit
+        One per start.
+    """
     x0 = np.atleast_1d(np.asarray(x0, dtype=float))
     v0 = np.atleast_1d(np.asarray(v0, dtype=float))
     if x0.ndim != 1 or v0.ndim != 1:

@@ -126,7 +126,23 @@ def trajectory(
     """The state at t = 0 and at every step end t = k h, h = T/N, over ``periods`` periods
     from (x, v), up to the step at which the trajectory pulls in or escapes. Meant for the
     extrema and norms of periodic solutions (the amplitude lemmas); an extremum between two
-    steps is missed by at most h^2 max|x''| / 8."""
+    steps is missed by at most h^2 max|x''| / 8.
+    Parameters
+    ----------
+    params : Params
+        The model.
+    x, v : float
+        The start.
+    periods : int
+        Periods.
+    steps_per_period, scheme
+        The discretisation.
+
+    Returns
+    -------
+    Trajectory
+        t, x(t), v(t) and the fate.
+    """
     periods = check_int("periods", periods, 1)
     (x0,), (v0,) = initial_conditions([x], [v])
     tab = tables(params, steps_per_period, scheme)

@@ -30,7 +30,7 @@ MIN_STEPS_PER_PERIOD = 8  # the forcing cos(omega t) sampled at least 8 times pe
 # The step must resolve the natural period 2 pi of the dimensionless spring (section 3.1 makes
 # the linear spring's frequency 1): at least this many steps per 2 pi. A necessary condition
 # only; accuracy is set by N (tests/test_integrate.py measures the error against DOP853).
-MIN_STEPS_PER_NATURAL_PERIOD = 32
+MIN_STEPS_PER_NATURAL_PERIOD = 16
 MAX_STEP = 2 * math.pi / MIN_STEPS_PER_NATURAL_PERIOD
 
 

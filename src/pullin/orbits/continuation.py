@@ -187,7 +187,31 @@ def continue_orbit(
     ``max_step``. A fold is where the tangent's p-component changes sign; each is refined by
     ``locate_fold``. Stops at ``stop``, when p leaves its range (c < 0, omega <= 0) or
     ``bounds``, after ``max_points``, at the first fold if ``stop_at_fold``, or when the step
-    collapses."""
+    collapses.
+    Parameters
+    ----------
+    orbit : PeriodicOrbit
+        The start of the branch.
+    parameter : str
+        'c' or 'omega'.
+    stop : float
+        The value the continuation heads for.
+    step, max_step : float
+        The first and the largest arclength step.
+    max_points : int
+        Points at most.
+    stop_at_fold : bool
+        End at the first fold.
+    bounds : (float, float), optional
+        End where the parameter leaves them.
+    tol : float
+        The corrector's tolerance.
+
+    Returns
+    -------
+    Branch
+        The branch, its folds and why it ended.
+    """
     if parameter not in CONTINUATION_PARAMETERS:
         raise ValueError(f"parameter = {parameter!r} is unknown: one of {CONTINUATION_PARAMETERS}")
     params, n, N, scheme = orbit.params, orbit.period, orbit.steps_per_period, orbit.scheme
@@ -300,7 +324,25 @@ def critical_damping(
     """The damping c* at which the nT orbit through ``guess`` (found at ``params``, usually
     c = 0) meets its unstable partner and both disappear (a fold of P^n in c): continuation in
     c from params.c up to ``c_max``, refined on the augmented fold system. Returns the Fold
-    (``value`` is c*); raises ``OrbitNotFound`` when no fold lies below c_max."""
+    (``value`` is c*); raises ``OrbitNotFound`` when no fold lies below c_max.
+    Parameters
+    ----------
+    params : Params
+        The model, usually at c = 0.
+    period : int
+        n.
+    guess : (float, float)
+        A point near the orbit.
+    c_max : float
+        The largest damping searched.
+    steps_per_period, scheme
+        The discretisation.
+
+    Returns
+    -------
+    Fold
+        ``value`` is c*.
+    """
     orbit = find_orbit(params, period, guess, steps_per_period=steps_per_period, scheme=scheme)
     branch = continue_orbit(orbit, "c", c_max, stop_at_fold=True)
     if not branch.folds:
@@ -318,7 +360,21 @@ def fold_curve(
     fold.params.omega to ``stop``: Newton on the augmented system at each omega from the
     previous fold, at the fold's own steps per period and scheme, the omega step halved on
     failure (down to ``min_step``) and regrown after success. Returns the omegas reached and their folds; it ends where the fold cannot be
-    continued (the family dies, or c* reaches 0)."""
+    continued (the family dies, or c* reaches 0).
+    Parameters
+    ----------
+    fold : Fold
+        A fold in c.
+    stop : float
+        The omega to head for.
+    step, min_step : float
+        The largest and the smallest omega step.
+
+    Returns
+    -------
+    (ndarray, list of Fold)
+        The omegas reached and their folds.
+    """
     if fold.parameter != "c":
         raise ValueError(f"fold.parameter = {fold.parameter!r}: fold_curve follows folds in c")
     direction = 1.0 if stop > fold.params.omega else -1.0

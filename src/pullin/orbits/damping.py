@@ -33,6 +33,25 @@ class Procedure:
     scheme: str
 
 
+@dataclass(frozen=True)
+class Reading:
+    """One reading of the procedure: settled means entering the disc of radius ``capture``
+    times the node-saddle distance (or the fixed ``radius``) around a point of the stable
+    orbit within ``horizon`` periods, or else within contraction / (c T) periods (area
+    shrinks by exp(-contraction) meanwhile), at most ``max_periods``."""
+
+    capture: float = 0.1
+    contraction: float = 12.0
+    max_periods: int = 2_000_000
+    horizon: int | None = None
+    radius: float | None = None
+
+    def limit(self, c: float, period: float) -> int:
+        return self.horizon or int(
+            min(self.max_periods, math.ceil(self.contraction / (c * period)))
+        )
+
+
 def procedure_damping(
     orbit: PeriodicOrbit,
     partner: PeriodicOrbit,
@@ -57,6 +76,17 @@ def procedure_damping(
     chunks that stop as soon as it is captured. With ``horizon`` it must be captured within
     that many periods instead: the reading of one finite simulation per damping. ``radius``
     replaces the capture disc by a fixed one (a stricter reading: converged to ``radius``)."""
+    reading = Reading(capture, contraction, max_periods, horizon, radius)
+    return procedure_readings(orbit, partner, c_values, [reading])[0]
+
+
+def procedure_readings(
+    orbit: PeriodicOrbit, partner: PeriodicOrbit, c_values, readings: list[Reading]
+) -> list[Procedure]:
+    """Several readings of the procedure (``procedure_damping``) from one simulation per
+    damping: the readings differ only in when they call the same trajectory settled, so each
+    damping's trajectory runs once, up to the longest limit still needed, and every reading's
+    first entry into its disc is read off it."""
     for o in (orbit, partner):
         if o.params.c != 0:
             raise ValueError(f"orbit.params.c = {o.params.c}: the procedure starts at c = 0")
@@ -72,56 +102,79 @@ def procedure_damping(
             f"{partner.scheme!r}, the orbit with {N}, {scheme!r}: they must match"
         )
     guesses = [orbit.points[0], partner.points[0]]
-    settled, used = [], []
+    settled = [[] for _ in readings]
+    used = [[] for _ in readings]
+    alive = [True for _ in readings]
     for c in c_values:
+        if not any(alive):
+            break
         params = orbit.params.replace(c=float(c))
         try:
             node, saddle = (
                 find_orbit(params, n, g, steps_per_period=N, scheme=scheme) for g in guesses
             )
+            ok = node.stable and not saddle.stable
         except OrbitNotFound:
-            settled.append(False)
-            used.append(0)
-            break
-        if not node.stable or saddle.stable:
-            settled.append(False)
-            used.append(0)
+            ok = False
+        if not ok:
+            for r in range(len(readings)):
+                if alive[r]:
+                    settled[r].append(False)
+                    used[r].append(0)
+                    alive[r] = False
             break
         guesses = [node.points[0], saddle.points[0]]
         gap = min(float(np.hypot(*(saddle.points - z).T).min()) for z in node.points)
-        disc = capture * gap if radius is None else radius
-        limit = horizon or int(min(max_periods, math.ceil(contraction / (c * params.period))))
-        z, done, captured = start, 0, False
-        while done < limit and not captured:
-            chunk = min(20_000, limit - done)
-            (trace,) = section_orbits(
-                params, [z[0]], [z[1]], chunk, steps_per_period=N, scheme=scheme
-            )
-            pts = trace.points
-            dist = np.min(
-                np.hypot(
-                    pts[:, None, 0] - node.points[None, :, 0],
-                    pts[:, None, 1] - node.points[None, :, 1],
-                ),
-                axis=1,
-            )
-            hit = np.flatnonzero(dist < disc)
-            if hit.size:
-                captured = True
-                done += int(hit[0])
-            elif trace.fate != Fate.BOUNDED:
-                done += pts.shape[0] - 1
-                break
-            else:
-                done += chunk
-                z = pts[-1]
-        settled.append(captured)
-        used.append(done)
-        if not captured:
+        discs = [rd.capture * gap if rd.radius is None else rd.radius for rd in readings]
+        limits = [rd.limit(c, params.period) for rd in readings]
+        entry = _first_entries(params, start, node.points, discs, limits, alive, N, scheme)
+        for r, (first, last) in enumerate(entry):
+            if not alive[r]:
+                continue
+            captured = first is not None and first <= limits[r]
+            settled[r].append(captured)
+            used[r].append(first if captured else min(last, limits[r]))
+            alive[r] = captured
+    out = []
+    for r in range(len(readings)):
+        k = len(settled[r])
+        threshold = float(c_values[k - 1]) if not settled[r][-1] else math.inf
+        out.append(
+            Procedure(c_values[:k], np.array(settled[r]), np.array(used[r]), threshold, N, scheme)
+        )
+    return out
+
+
+def _first_entries(params, start, centres, discs, limits, alive, N, scheme):
+    """Integrate the trajectory from ``start`` in chunks of 20000 periods up to the largest
+    limit of the readings still alive (or its pull-in), and return per reading (the first
+    section index inside its disc around one of ``centres``, or None; the last section index
+    integrated)."""
+    needed = max(lim for lim, a in zip(limits, alive, strict=True) if a)
+    first = [None for _ in discs]
+    z, done, last = start, 0, 0
+    while done < needed:
+        todo = [r for r in range(len(discs)) if alive[r] and first[r] is None and limits[r] > done]
+        if not todo:
             break
-    k = len(settled)
-    threshold = float(c_values[k - 1]) if not settled[-1] else math.inf
-    return Procedure(c_values[:k], np.array(settled), np.array(used), threshold, N, scheme)
+        chunk = min(20_000, max(limits[r] for r in todo) - done)
+        (trace,) = section_orbits(params, [z[0]], [z[1]], chunk, steps_per_period=N, scheme=scheme)
+        pts = trace.points
+        dist = np.min(
+            np.hypot(pts[:, None, 0] - centres[None, :, 0], pts[:, None, 1] - centres[None, :, 1]),
+            axis=1,
+        )
+        for r in todo:
+            hit = np.flatnonzero(dist < discs[r])
+            if hit.size:
+                first[r] = done + int(hit[0])
+        if trace.fate != Fate.BOUNDED:
+            last = done + pts.shape[0] - 1
+            break
+        done += chunk
+        last = done
+        z = pts[-1]
+    return [(first[r], last) for r in range(len(discs))]
 
 
 @dataclass(frozen=True)
@@ -221,7 +274,29 @@ def damping_threshold(
     branch_max_step: float = 0.02,
 ) -> DampingThreshold:
     """Section 4's c* for the elliptic c = 0 nT ``orbit``, every way we read it (see
-    ``DampingThreshold``): the procedure raises c by ``ratio`` from ``start`` c_fold."""
+    ``DampingThreshold``): the procedure raises c by ``ratio`` from ``start`` c_fold.
+    Parameters
+    ----------
+    orbit : PeriodicOrbit
+        The elliptic nT orbit at c = 0.
+    ratio : float
+        Ratio between successive dampings of the procedure.
+    start : float
+        First damping of the procedure, as a fraction of c_fold.
+    horizon : int
+        Periods of the finite-horizon reading.
+    margin : float
+        Relative distance of the confirming simulations from the fold.
+    max_periods : int
+        Most periods of the strict reading and of the confirmation.
+    branch_max_step : float
+        Largest arclength step of the branch through the fold.
+
+    Returns
+    -------
+    DampingThreshold
+        The row.
+    """
     if orbit.params.c != 0 or not orbit.stable:
         raise ValueError("damping_threshold starts from an elliptic orbit at c = 0")
     n, N, scheme = orbit.period, orbit.steps_per_period, orbit.scheme
@@ -237,10 +312,11 @@ def damping_threshold(
         )
     partner = find_orbit(orbit.params, n, branch.points[-1], steps_per_period=N, scheme=scheme)
     c_values = damping_grid(fold.value, ratio, start)
-    procedure = procedure_damping(orbit, partner, c_values)
-    finite = procedure_damping(orbit, partner, c_values, horizon=horizon)
-    strict = procedure_damping(
-        orbit, partner, c_values, radius=1e-3, contraction=30, max_periods=max_periods
+    procedure, finite, strict = procedure_readings(
+        orbit,
+        partner,
+        c_values,
+        [Reading(), Reading(horizon=horizon), Reading(radius=1e-3, contraction=30, max_periods=max_periods)],
     )
     check = confirm_fold(fold, orbit, margin=margin, max_periods=max_periods)
     return DampingThreshold(

@@ -346,7 +346,19 @@ def central_orbit(
 
     Raises ``OrbitNotFound`` naming the parameters when the averaged field has no equilibrium
     in [0, 1) (the electrostatic force beats the spring everywhere: every start pulls in) or
-    Newton fails there."""
+    Newton fails there.
+    Parameters
+    ----------
+    params : Params
+        The model.
+    steps_per_period, scheme
+        The discretisation.
+
+    Returns
+    -------
+    PeriodicOrbit
+        The central T orbit.
+    """
     mean_V2 = params.Vd**2 + params.f**2 / 2
     near = [z for z in equilibrium_guesses(params) if 0 <= z[0] < 1]
     if not near:

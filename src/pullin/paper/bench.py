@@ -1,15 +1,21 @@
-"""``make bench``: the same ensemble timed three ways in one run, reported as ratios, and the
-basin workload with and without early termination.
+"""``make bench``: every speed claim of the project, measured in one run and printed as ratios
+against a baseline measured in the same run (these machines are shared and noisy).
 
-Workload (issue 2): a 100 x 100 grid over (-0.4, 0.55) x (-0.4, 0.4) at (alpha, Vd, f, omega, c)
-= (0.5, 0.01, 0.3, 1.3, 0) for 500 periods. ``scan`` (all cores) against a plain numba RK4 loop
-(one trajectory at a time, cos() in the right-hand side, the same steps per period, the same
-stopping rules) on the whole grid, and SciPy's solve_ivp DOP853 on a sample, extrapolated.
+1. ``scan`` against a plain numba RK4 loop, parallel over trajectories as the engine is, at
+   equal accuracy per period (the worst one-period error over a sample of orbit points, both
+   measured here against DOP853), and against SciPy's solve_ivp (DOP853) on a sample,
+   extrapolated. Workload (issue 2): a 100 x 100 grid over Fig. 3's domain (-0.4, 0.55) x
+   (-0.4, 0.4) at (alpha, Vd, f, omega, c) = (0.5, 0.01, 0.3, 1.3, 0), 500 periods.
+2. The basin mapper with early termination against the full horizon (labels must agree), and
+   the mean periods to capture.
+3. The safety atlas on 1 and 2 dask workers (the scaling once written to figures/).
+4. What a slider change costs in each explorer.
 """
 
 from __future__ import annotations
 
 import argparse
+import tempfile
 import time
 
 import numba
@@ -17,112 +23,147 @@ import numpy as np
 
 from ..basins import AttractorMapper
 from ..fates import Fate, fate_rule
-from ..integrate import DEFAULT_STEPS_PER_PERIOD, scan
+from ..integrate import scan
 from ..model import Params
-from ..reference import dop853_fate, rk4_fates
+from ..reference import dop853_fate, dop853_sections, rk4_fates
 
-FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 15.0, 1000.0, 0.005
+FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 5.0, 1000.0, 0.005
+SECTION4 = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--grid", type=int, default=100)
-    ap.add_argument("--periods", type=int, default=500)
-    ap.add_argument("--steps", type=int, default=DEFAULT_STEPS_PER_PERIOD)
-    ap.add_argument("--scipy-sample", type=int, default=16)
-    ap.add_argument("--basin-periods", type=int, default=4000)
-    args = ap.parse_args(argv)
-    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
-    xg, vg = np.meshgrid(np.linspace(-0.4, 0.55, args.grid), np.linspace(-0.4, 0.4, args.grid))
+def one_period_error(steps: int, rk4: bool, sample: int = 24) -> float:
+    """The worst one-period error of the map, over ``sample`` points of section-4 orbits,
+    against DOP853 at rtol 1e-13: for scan at ``steps`` per period, or the RK4 loop."""
+    p = SECTION4
+    starts = np.array([[0.1, 0.0], [0.3, 0.1], [-0.2, 0.2], [0.03, 0.0]])
+    pts = np.concatenate([dop853_sections(p, x, v, sample // 4 - 1) for x, v in starts])
+    ref = np.array([dop853_sections(p, x, v, 1, rtol=1e-13, atol=1e-15)[-1] for x, v in pts])
+    if rk4:
+        got = np.array([_rk4_state(p, x, v, steps) for x, v in pts])
+    else:
+        res = scan(p, pts[:, 0], pts[:, 1], 1, steps_per_period=steps)
+        got = np.column_stack([res.x, res.v])
+    return float(np.abs(got - ref).max())
+
+
+def _rk4_state(p: Params, x: float, v: float, steps: int) -> tuple[float, float]:
+    """One RK4 period from (x, v), in plain Python (the state, for the accuracy comparison)."""
+    from ..reference import rhs
+
+    field, h, z, t = rhs(p), p.period / steps, np.array([x, v]), 0.0
+    for _ in range(steps):
+        k1 = field(t, z)
+        k2 = field(t + h / 2, z + h / 2 * k1)
+        k3 = field(t + h / 2, z + h / 2 * k2)
+        k4 = field(t + h, z + h * k3)
+        z, t = z + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), t + h
+    return float(z[0]), float(z[1])
+
+
+def scan_bench(grid: int, periods: int, N: int, N_rk4: int, scipy_sample: int) -> bool:
+    p = SECTION4
+    xg, vg = np.meshgrid(np.linspace(-0.4, 0.55, grid), np.linspace(-0.4, 0.4, grid))
     x0, v0 = xg.ravel(), vg.ravel()
-    n, P, N = x0.size, args.periods, args.steps
-    pull_x, esc_x = fate_thresholds(p)
-    work = n * P * N  # trajectory-steps of the grid at full horizon
-
+    n = x0.size
+    rule = fate_rule(p).packed()
+    args = (p.period, p.alpha, p.cubic, p.c, p.Vd, p.f, p.omega, rule)
     scan(p, x0[:4], v0[:4], 1, steps_per_period=N)  # compile (or load from cache)
-    rk4_fates(
-        x0[:2], v0[:2], 1, N, p.period, p.alpha, p.cubic, p.c, p.Vd, p.f, p.omega, pull_x, esc_x
-    )
+    rk4_fates(x0[:2], v0[:2], 1, N_rk4, *args)
+    err_scan, err_rk4 = one_period_error(N, False), one_period_error(N_rk4, True)
 
     t0 = time.perf_counter()
-    res = scan(p, x0, v0, P, steps_per_period=N, progress=False)
+    res = scan(p, x0, v0, periods, steps_per_period=N, progress=False)
     t_scan = time.perf_counter() - t0
-
     t0 = time.perf_counter()
-    rk_fate, rk_steps = rk4_fates(
-        x0, v0, P, N, p.period, p.alpha, p.cubic, p.c, p.Vd, p.f, p.omega, pull_x, esc_x
-    )
+    rk_fate, rk_steps = rk4_fates(x0, v0, periods, N_rk4, *args)
     t_rk4 = time.perf_counter() - t0
-
     rng = np.random.default_rng(20261214)
-    sample = rng.choice(n, size=args.scipy_sample, replace=False)
+    sample = rng.choice(n, size=scipy_sample, replace=False)
+    rule_obj = fate_rule(p)
     t0 = time.perf_counter()
-    sp_fate = np.array([dop853_fate(p, x0[i], v0[i], P, pull_x, esc_x)[0] for i in sample])
+    sp_fate = np.array(
+        [dop853_fate(p, x0[i], v0[i], periods, rule_obj.pull_in_x, rule_obj.escape_x)[0] for i in sample]
+    )
     t_scipy = (time.perf_counter() - t0) * n / sample.size
 
-    frac_scan = res.bounded_fraction
-    frac_rk4 = float(np.mean(rk_fate == Fate.BOUNDED))
-    frac_sp = float(np.mean(sp_fate == Fate.BOUNDED))
-    agree_sp = float(np.mean(sp_fate == res.fate.ravel()[sample]))
+    frac_scan, frac_rk4 = res.bounded_fraction, float(np.mean(rk_fate == Fate.BOUNDED))
+    work = n * periods * N
+    print(
+        f"1. workload: {grid}x{grid} grid, {periods} periods; {numba.get_num_threads()} threads "
+        "for scan and for RK4 (parallel over trajectories), DOP853 serial"
+    )
+    print(
+        f"   equal accuracy per period (worst one-period error over 24 orbit points, against "
+        f"DOP853): scan N = {N}: {err_scan:.2e}; RK4 N = {N_rk4}: {err_rk4:.2e}"
+    )
+    print(f"   {'method':<36}{'wall s':>9}{'ns/traj-step':>14}{'bounded':>10}")
+    for name, t, fr, steps in (
+        (f"scan (s6 splitting, N = {N})", t_scan, frac_scan, N),
+        (f"numba RK4 loop, parallel (N = {N_rk4})", t_rk4, frac_rk4, N_rk4),
+        (f"scipy DOP853 (x{n // sample.size} from {sample.size})", t_scipy, np.mean(sp_fate == 0), N),
+    ):
+        print(f"   {name:<36}{t:>9.2f}{t / (n * periods * steps) * 1e9:>14.2f}{fr:>10.4f}")
     r_rk4, r_sp = t_rk4 / t_scan, t_scipy / t_scan
-    ok = r_rk4 >= FLOOR_RK4 and r_sp >= FLOOR_SCIPY and abs(frac_scan - frac_rk4) <= FLOOR_FRACTION
-
     print(
-        f"workload: {args.grid}x{args.grid} grid, {P} periods, {N} steps/period, "
-        f"{numba.get_num_threads()} threads for scan; RK4 and DOP853 serial"
+        f"   scan is {r_rk4:.1f}x the parallel RK4 loop at equal accuracy (floor {FLOOR_RK4:g}x) "
+        f"and {r_sp:.0f}x scipy (floor {FLOOR_SCIPY:g}x); RK4 took "
+        f"{rk_steps.sum() / (n * periods * N_rk4):.3f} of its full-horizon steps; "
+        f"{work / t_scan / 1e9:.2f} G trajectory-steps/s"
     )
-    print(f"{'method':<34}{'wall s':>10}{'ns/traj-step':>14}{'bounded':>10}")
-    rows = [
-        ("scan (bm4 splitting, tiles)", t_scan, frac_scan),
-        ("plain numba RK4 loop", t_rk4, frac_rk4),
-        (f"scipy DOP853 (x{n // sample.size} from {sample.size})", t_scipy, frac_sp),
-    ]
-    for name, t, fr in rows:
-        print(f"{name:<34}{t:>10.2f}{t / work * 1e9:>14.2f}{fr:>10.4f}")
-    print(
-        f"steps actually taken: scan and RK4 stop at the fate; RK4 took "
-        f"{rk_steps.sum() / work:.3f} of the full-horizon steps"
+    print(f"   bounded fraction: scan {frac_scan:.4f}, RK4 {frac_rk4:.4f}")
+    return (
+        r_rk4 >= FLOOR_RK4
+        and r_sp >= FLOOR_SCIPY
+        and abs(frac_scan - frac_rk4) <= FLOOR_FRACTION
+        and err_scan <= err_rk4
     )
-    print(
-        f"speed-up of scan: {r_rk4:.1f}x the RK4 loop (floor {FLOOR_RK4:g}x), "
-        f"{r_sp:.0f}x scipy (floor {FLOOR_SCIPY:g}x)"
-    )
-    print(
-        f"bounded fraction: scan {frac_scan:.4f}, RK4 {frac_rk4:.4f} (|diff| "
-        f"{abs(frac_scan - frac_rk4):.4f}, floor {FLOOR_FRACTION}); labels on the scipy "
-        f"sample agree {agree_sp:.1%}"
-    )
-    ok &= basin_bench(args.grid, args.basin_periods, N)
-    ok &= widget_bench()
-    print("bench floors met" if ok else "BENCH FLOORS NOT MET")
-    return 0 if ok else 1
 
 
 def basin_bench(grid: int, periods: int, N: int) -> bool:
-    """Fig. 7's workload (c = 1e-3): labels with early termination against the same basins with
+    """Fig. 7's workload (c = 1e-3): labels with early termination against the same mapper with
     every bounded trajectory run to the full horizon; the labels must agree."""
-
-    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=1e-3)
-    atts = [
-        attractor("T", find_orbit(p, 1, (0.03, 0.0))),
-        attractor("3T", find_orbit(p, 3, (-0.23, 0.0))),
-    ]
+    p = SECTION4.replace(c=1e-3)
+    early = AttractorMapper(p, periods, discover=0, steps_per_period=N)
+    full = AttractorMapper(p, periods, attractors=early.attractors, discover=0, early=False, steps_per_period=N)
     xg, vg = np.meshgrid(np.linspace(-0.41, 0.55, grid), np.linspace(-0.41, 0.41, grid))
-    basins(p, xg[:1, :4], vg[:1, :4], atts, 5, steps_per_period=N)  # warm up
+    early.basins_of_attraction(xg[:1, :4], vg[:1, :4])  # warm up
     t0 = time.perf_counter()
-    early = basins(p, xg, vg, atts, periods, steps_per_period=N, progress=False)
+    a = early.basins_of_attraction(xg, vg)
     t_early = time.perf_counter() - t0
     t0 = time.perf_counter()
-    full = basins(p, xg, vg, atts, periods, steps_per_period=N, early=False, progress=False)
+    b = full.basins_of_attraction(xg, vg)
     t_full = time.perf_counter() - t0
-    agree = float(np.mean(early.label == full.label))
+    agree = float(np.mean(a.label == b.label))
+    radii = ", ".join(f"{x.name} {x.radius:.2e}" for x in early.attractors)
     print(
-        f"basins ({grid}x{grid}, {periods} periods, c = 1e-3): early termination "
-        f"{t_early:.2f} s, full horizon {t_full:.2f} s: {t_full / t_early:.2f}x, "
-        f"{full.work_periods / early.work_periods:.2f}x fewer trajectory-periods; "
-        f"labels agree {agree:.2%}; fractions {early.fractions()}"
+        f"2. basins ({grid}x{grid}, {periods} periods, c = 1e-3, N = {N}; capture radii {radii}): "
+        f"early termination {t_early:.2f} s, full horizon {t_full:.2f} s: {t_full / t_early:.2f}x, "
+        f"{b.work_periods / a.work_periods:.2f}x fewer trajectory-periods; mean periods to "
+        f"capture {a.mean_settle_period:.0f}; labels agree {agree:.2%}"
     )
     return agree == 1.0 and t_full > t_early
+
+
+def atlas_bench(tiles: int = 16) -> bool:
+    """The dask atlas on 1 and 2 workers, with numba's default threads per task and with one."""
+    from ..atlas import AtlasSpec, safety_atlas
+
+    spec = AtlasSpec(0.5, 0.01, 0.0, (-0.41, 0.55), (-0.41, 0.41), 50, 500)
+    omegas, fs = np.linspace(1.1, 1.45, 2), np.linspace(0.05, 0.45, tiles // 2)
+    print(f"3. safety atlas, {tiles} tiles of 50^2 starts x 500 periods (cluster start included):")
+    for threads in (None, 1):
+        walls = []
+        for workers in (1, 2):
+            with tempfile.TemporaryDirectory() as tmp:
+                t0 = time.perf_counter()
+                safety_atlas(spec, omegas, fs, tmp, n_workers=workers, threads_per_task=threads)
+                walls.append(time.perf_counter() - t0)
+        label = "all" if threads is None else threads
+        print(
+            f"   numba threads per task {label}: 1 worker {walls[0]:.2f} s, 2 workers "
+            f"{walls[1]:.2f} s, speed-up {walls[0] / walls[1]:.2f}x"
+        )
+    return True
 
 
 def widget_bench(budget: float = 1.0) -> bool:
@@ -132,9 +173,9 @@ def widget_bench(budget: float = 1.0) -> bool:
     which must cost one redraw."""
     import asyncio
 
-    from .widgets import DEBOUNCE_SECONDS, BoundsExplorer, MapExplorer, SectionExplorer
+    from ..widgets import DEBOUNCE_SECONDS, BoundsExplorer, MapExplorer, SectionExplorer
 
-    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
+    p = SECTION4
     cases = [
         ("section (40 seeds, 300 periods)", lambda: SectionExplorer(p), "omega"),
         ("amplitude map (64^2, 200 periods)", lambda: MapExplorer(p), "omega"),
@@ -146,7 +187,7 @@ def widget_bench(budget: float = 1.0) -> bool:
         ("bounds (30 periods)", BoundsExplorer, "lambda"),
     ]
     ok = True
-    print(f"explorer redraw after a slider change (budget {budget:g} s; compute + render):")
+    print(f"4. explorer redraw after a slider change (budget {budget:g} s; compute + render):")
     for name, make, control in cases:
         t0 = time.perf_counter()
         ex = make()
@@ -155,16 +196,16 @@ def widget_bench(budget: float = 1.0) -> bool:
         costs = []
         for k in range(1, 6):
             t0 = time.perf_counter()
-            slider.value = slider.value + (slider.step * 2 if k % 2 else -slider.step)
+            step = getattr(slider, "step", 0.005) or 0.005
+            slider.value = slider.value + (step * 2 if k % 2 else -step)
             ex.canvas.draw()
             costs.append(time.perf_counter() - t0)
         median, worst = float(np.median(costs)), max(costs)
         ok &= worst <= budget
         print(
-            f"  {name:<40} first draw {first:5.2f} s, redraw median {median:5.3f} s, "
+            f"   {name:<40} first draw {first:5.2f} s, redraw median {median:5.3f} s, "
             f"worst {worst:5.3f} s: {budget / worst:5.1f}x inside the budget"
         )
-
     ex = SectionExplorer(p)
     before = ex.redraws
 
@@ -176,8 +217,31 @@ def widget_bench(budget: float = 1.0) -> bool:
 
     asyncio.run(burst())
     bursts = ex.redraws - before
-    print(f"  10 slider events within {DEBOUNCE_SECONDS} s: {bursts} redraw(s) (debounced)")
+    print(f"   10 slider events within {DEBOUNCE_SECONDS} s: {bursts} redraw(s) (debounced)")
     return ok and bursts == 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--grid", type=int, default=100)
+    ap.add_argument("--periods", type=int, default=500)
+    ap.add_argument("--steps", type=int, default=64)
+    ap.add_argument("--rk4-steps", type=int, default=100)
+    ap.add_argument("--scipy-sample", type=int, default=16)
+    ap.add_argument("--basin-periods", type=int, default=4000)
+    ap.add_argument("--skip", nargs="*", default=[], choices=["scan", "basins", "atlas", "widgets"])
+    args = ap.parse_args(argv)
+    ok = True
+    if "scan" not in args.skip:
+        ok &= scan_bench(args.grid, args.periods, args.steps, args.rk4_steps, args.scipy_sample)
+    if "basins" not in args.skip:
+        ok &= basin_bench(args.grid, args.basin_periods, args.steps)
+    if "atlas" not in args.skip:
+        ok &= atlas_bench()
+    if "widgets" not in args.skip:
+        ok &= widget_bench()
+    print("bench floors met" if ok else "BENCH FLOORS NOT MET")
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

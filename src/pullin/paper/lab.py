@@ -6,7 +6,13 @@
 The settings switch off JupyterLab's news and update notifications (their pop-up covers the
 explorers' status line) as application-level overrides in the environment, so they hold for
 every user of it. ``start`` picks a free port and a token, prints the URL to open, and adds
-``--allow-root`` when run as root (JupyterLab refuses root without it)."""
+``--allow-root`` when run as root (JupyterLab refuses root without it).
+
+The explorer cells of the notebooks start from the paper-scale results that ``make figures``
+left in the disk cache, when they are there: ``section_view``, ``amplitude_view`` and
+``basin_view`` look them up under the inputs notebooks 03, 04 and 05 store them with under
+the paper profile (params/paper/), and return a ``pullin.widgets.CachedView`` (its result is
+None when not cached; nothing is computed here)."""
 
 from __future__ import annotations
 
@@ -40,14 +46,129 @@ def write_settings() -> Path:
     return path
 
 
+def paper_parameters(notebook: str, profile: str = "paper", root: Path = ROOT) -> dict:
+    """The parameters of ``notebook`` ("04_amplitudes") under ``profile``, as its YAML file
+    gives them."""
+    from .notebook import load_yaml
+
+    return load_yaml(root / "params" / profile / f"{notebook}.yaml")
+
+
+def _grid(p: dict):
+    import numpy as np
+
+    axes = [np.linspace(*map(float, p[k]), p["grid"]) for k in ("x_range", "v_range")]
+    return np.meshgrid(*axes)
+
+
+def _stored(name: str, inputs: dict, code: str):
+    """The cached result under these inputs, or None (never computed here)."""
+    from ..cache import cached_result, is_cached
+
+    if not is_cached(name, inputs, code=code):
+        return None
+
+    def missing():  # removed between the check and the read
+        raise FileNotFoundError(f"cache entry {name} vanished")
+
+    try:
+        return cached_result(name, inputs, missing, code=code)
+    except (FileNotFoundError, OSError, ValueError, KeyError):
+        return None
+
+
+def _model(p: dict, **changes):
+    from ..model import Params
+
+    values = {k: float(p[k]) for k in ("alpha", "Vd", "f", "omega") if k in p}
+    return Params(**{**values, **{k: float(v) for k, v in changes.items()}})
+
+
+def section_view(omega: float | None = None, *, profile: str = "paper"):
+    """Notebook 03's section at ``omega`` (default: its last Fig. 2 frequency; any of its
+    ``omegas`` or its ``chain_omega``) from the cache: ``orbits_per_line`` starts on v = 0,
+    ``periods`` section points each."""
+    import numpy as np
+
+    from ..widgets.base import CachedView
+
+    p = paper_parameters("03_pss", profile)
+    omega = float(p["omegas"][-1] if omega is None else omega)
+    params = _model(p, omega=omega)
+    x0 = np.linspace(*map(float, p["x_range"]), p["orbits_per_line"])
+    inputs = {"params": params, "x0": x0, "periods": p["periods"], "N": p["steps_per_period"]}
+    return CachedView(
+        f"paper-scale section of notebook 03 ({p['orbits_per_line']} orbits, "
+        f"{p['periods']} periods)",
+        params,
+        p["periods"],
+        tuple(map(float, p["x_range"])),
+        None,
+        p["orbits_per_line"],
+        _stored("pss", inputs, "pullin.integrate"),
+    )
+
+
+def amplitude_view(*, profile: str = "paper"):
+    """Notebook 04's amplitude map (Fig. 3) from the cache."""
+    from ..widgets.base import CachedView
+
+    p = paper_parameters("04_amplitudes", profile)
+    params = _model(p)
+    X, V = _grid(p)
+    inputs = {"params": params, "x0": X, "v0": V, "periods": p["periods"]}
+    inputs["N"] = p["steps_per_period"]
+    return CachedView(
+        f"paper-scale map of notebook 04 ({p['grid']}^2, {p['periods']} periods)",
+        params,
+        p["periods"],
+        tuple(map(float, p["x_range"])),
+        tuple(map(float, p["v_range"])),
+        p["grid"],
+        _stored("amplitude", inputs, "pullin.integrate"),
+    )
+
+
+def basin_view(*, profile: str = "paper"):
+    """Notebook 05's basin map (Fig. 7, at its ``c`` and ``periods``) from the cache."""
+    from ..widgets.base import CachedView
+
+    p = paper_parameters("05_basins", profile)
+    params = _model(p, c=p["c"])
+    X, V = _grid(p)
+    inputs = {"params": params, "x0": X, "v0": V, "periods": p["periods"]}
+    inputs |= {"N": p["steps_per_period"], "discover": p["discover_samples"]}
+    inputs["seeds"] = tuple(map(float, p["x_range"]))
+    return CachedView(
+        f"paper-scale basin map of notebook 05 (c = {params.c:g}, {p['grid']}^2, "
+        f"{p['periods']} periods)",
+        params,
+        p["periods"],
+        tuple(map(float, p["x_range"])),
+        tuple(map(float, p["v_range"])),
+        p["grid"],
+        _stored("basins", inputs, "pullin.basins"),
+    )
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
 
 
+def has_display() -> bool:
+    """Whether a browser can be opened here: not on a Linux machine without a display (a
+    container or a remote shell, where JupyterLab's attempt to open one fails or starts a
+    text browser in the terminal)."""
+    if not sys.platform.startswith("linux"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 def command(port: int, token: str, notebook_dir: Path = ROOT / "notebooks") -> list[str]:
-    """The JupyterLab command line ``make lab`` runs."""
+    """The JupyterLab command line ``make lab`` runs: on 127.0.0.1:``port`` with ``token``,
+    serving ``notebook_dir``; ``--allow-root`` as root; no browser opened without a display."""
     argv = [
         sys.executable,
         "-m",
@@ -59,20 +180,28 @@ def command(port: int, token: str, notebook_dir: Path = ROOT / "notebooks") -> l
         f"--IdentityProvider.token={token}",
         "--ServerApp.ip=127.0.0.1",
     ]
+    if not has_display():
+        argv.append("--no-browser")
     if os.geteuid() == 0:
         argv.append("--allow-root")
     return argv
 
 
+def banner(port: int, token: str) -> str:
+    """What ``make lab`` prints before JupyterLab starts: the URL to open and the kernel."""
+    return (
+        f"JupyterLab: open http://127.0.0.1:{port}/lab?token={token}\n"
+        f"  kernel: '{KERNEL_NAME}' (the notebooks ask for it; pick it for a new notebook)\n"
+        "  open notebooks/NN_*.ipynb and Run All Cells: the explorer appears at the end. The "
+        "first one of a session loads numba's cache (about 3.5 s); after `make figures` the "
+        "paper-scale views come from the cache (build/cache)"
+    )
+
+
 def start() -> int:
     port, token = free_port(), secrets.token_hex(16)
     argv = command(port, token)
-    print(
-        f"JupyterLab: open http://127.0.0.1:{port}/lab?token={token}\n"
-        f"  pick the kernel '{KERNEL_NAME}'; the first explorer of a session loads numba's "
-        "cache (about 3.5 s), and paper-scale views come from build/cache after `make figures`",
-        flush=True,
-    )
+    print(banner(port, token), flush=True)
     os.execv(argv[0], argv)
     return 0  # pragma: no cover
 

@@ -11,9 +11,11 @@ import time
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import ipywidgets as widgets
 import matplotlib as mpl
+import traitlets
 from matplotlib.figure import Figure
 
 from ..model import Params
@@ -30,11 +32,52 @@ mpl.use(_backend)
 DEBOUNCE_SECONDS = 0.15  # quiet time after the last control change before a redraw
 MODEL_RANGES = {  # slider (min, max, step) of each model parameter, in display order
     "omega": (0.8, 1.8, 0.005),
-    "c": (0.0, 0.02, 0.0001),
+    # c: a log slider from its smallest positive value to its largest, step in decades (the
+    # folds of the 4T to 10T orbits lie between 1e-4 and 1e-5); c = 0 is a toggle beside it
+    "c": (1e-7, 0.02, 0.01),
     "alpha": (0.0, 3.0, 0.05),
     "Vd": (-0.6, 0.6, 0.005),
     "f": (0.0, 0.8, 0.005),
 }
+# d3 formats with no type trim insignificant zeros (0.005, not 0.005000); ipywidgets' own check
+# of the format refuses d3's "~" flag
+READOUT_FORMAT = ".4"
+LOG_READOUT_FORMAT = ".3"
+
+
+@dataclass(frozen=True)
+class CachedView:
+    """A paper-scale result for an explorer to start from, looked up in the disk cache
+    (``pullin.cache``) under the inputs its notebook's paper profile stores it with
+    (``pullin.paper.lab`` builds these).
+
+    ``result`` is the stored result (a ``ScanResult``, ``BasinResult`` or ``SectionPoints``),
+    or None when it is not cached; ``what`` says what it is ("paper-scale map (500^2, 5000
+    periods)"). ``params``, ``periods``, ``x_range``, ``v_range`` and ``grid`` (points per axis
+    of a map, starts of a section) are the inputs it was computed from. An explorer given a
+    view with a result starts at those inputs and shows it, until a control changes; given
+    one without, it starts at its own parameters and says that the paper-scale view is not
+    cached."""
+
+    what: str
+    params: Params
+    periods: int
+    x_range: tuple[float, float]
+    v_range: tuple[float, float] | None
+    grid: int
+    result: object | None
+
+    @property
+    def cached(self) -> bool:
+        return self.result is not None
+
+    def note(self, computed: str) -> str:
+        """The status line's note: where the view comes from."""
+        if self.cached:
+            return f"{self.what} from the cache"
+        return (
+            f"not cached: run `make figures` for the {self.what}; showing {computed} computed now"
+        )
 
 
 class Recent(OrderedDict):
@@ -95,7 +138,7 @@ def slider(name: str, value: float, low: float, high: float, step: float, intege
             f"{name} = {value} is out of range of its slider: {low} <= {name} <= {high}"
         )
     kind = widgets.IntSlider if integer else widgets.FloatSlider
-    options = {} if integer else {"readout_format": ".4g"}
+    options = {} if integer else {"readout_format": READOUT_FORMAT}
     slider = kind(
         value=value,
         min=low,
@@ -111,10 +154,88 @@ def slider(name: str, value: float, low: float, high: float, step: float, intege
     return slider
 
 
+class DampingControl(widgets.HBox):
+    """The damping c: a log-scale slider over [low, high] (``step`` in decades) and a "c = 0"
+    toggle beside it. ``value`` is what the explorer uses: 0.0 while the toggle is on, else the
+    slider's value; setting it moves the slider (a positive value) or switches the toggle on
+    (0). The slider's readout takes a typed value (1e-5, say)."""
+
+    value = traitlets.Float(0.0)
+
+    def __init__(self, name: str, value: float, low: float, high: float, step: float) -> None:
+        if not 0 < low < high:
+            raise ValueError(f"{name}: log slider span ({low}, {high}) must have 0 < low < high")
+        self.low, self.high = float(low), float(high)
+        self._check(name, value)
+        self.slider = widgets.FloatLogSlider(
+            value=value if value > 0 else min(max(1e-3, low), high),
+            base=10,
+            min=math.log10(low),
+            max=math.log10(high),
+            step=step,
+            description=name,
+            continuous_update=False,
+            readout_format=LOG_READOUT_FORMAT,
+            style={"description_width": "5em"},
+            layout=widgets.Layout(width="17.5em"),
+        )
+        self.slider.add_class(f"pullin-{name}")
+        self.zero = widgets.ToggleButton(
+            value=value == 0,
+            description=f"{name} = 0",
+            tooltip=f"{name} = 0 (the conservative map); off: {name} from the slider",
+            layout=widgets.Layout(width="4.5em"),
+        )
+        self.zero.add_class(f"pullin-{name}-zero")
+        self.slider.disabled = self.zero.value
+        self.name = name
+        super().__init__([self.slider, self.zero], layout=widgets.Layout(width="22.5em"))
+        self.add_class(f"pullin-{name}-control")
+        self._syncing = False
+        self.value = float(value)
+        self.slider.observe(self._from_parts, names="value")
+        self.zero.observe(self._from_parts, names="value")
+        self.observe(self._to_parts, names="value")
+
+    def _check(self, name: str, value: float) -> None:
+        if not (value == 0 or self.low <= value <= self.high):
+            raise ValueError(
+                f"{name} = {value} is out of range of its slider: {name} = 0 or "
+                f"{self.low:g} <= {name} <= {self.high:g}"
+            )
+
+    @traitlets.validate("value")
+    def _valid(self, proposal):
+        value = float(proposal["value"])
+        self._check(self.name, value)
+        return value
+
+    def _from_parts(self, _change) -> None:
+        if self._syncing:
+            return
+        self.slider.disabled = self.zero.value
+        # 10**log10(low) may round just below low: the slider's ends are the span's
+        self.value = 0.0 if self.zero.value else min(max(self.slider.value, self.low), self.high)
+
+    def _to_parts(self, change) -> None:
+        self._syncing = True
+        try:
+            if change["new"] > 0:
+                self.slider.value = change["new"]
+            self.zero.value = change["new"] == 0
+            self.slider.disabled = self.zero.value
+        finally:
+            self._syncing = False
+
+
 def model_sliders(params: Params, ranges: dict | None) -> dict:
-    """A slider for each model parameter of ``MODEL_RANGES`` (``ranges`` overrides spans)."""
+    """A slider for each model parameter of ``MODEL_RANGES`` (``ranges`` overrides spans); c
+    gets a ``DampingControl``."""
     spans = {**MODEL_RANGES, **(ranges or {})}
-    return {n: slider(n, getattr(params, n), *spans[n]) for n in MODEL_RANGES}
+    return {
+        n: (DampingControl if n == "c" else slider)(n, getattr(params, n), *spans[n])
+        for n in MODEL_RANGES
+    }
 
 
 def canvas_figure(figsize: tuple[float, float], ncols: int = 1):

@@ -19,7 +19,9 @@ from ..orbits.shooting import (
     recurrence_period,
 )
 from ..orbits.symmetric import symmetric_orbits
-from .base import Explorer, Recent, model_sliders, orbit_marker, slider
+from .base import CachedView, Explorer, Recent, model_sliders, orbit_marker, slider
+
+VIEW_PAD = 0.06  # margin around the drawn points, as a fraction of their span
 
 
 class SectionExplorer(Explorer):
@@ -29,7 +31,12 @@ class SectionExplorer(Explorer):
     bounded orbits are drawn, pulled-in ones counted. A click on the section launches an orbit
     from that point (``launch``) and reports its fate and, when it has settled on a periodic
     orbit, that orbit's period and kind. The nT orbits chosen in "overlay" are found by
-    ``orbits.symmetric_orbits`` at c = 0 and continued to c > 0 by Newton (``find_orbit``)."""
+    ``orbits.symmetric_orbits`` at c = 0 and continued to c > 0 by Newton (``find_orbit``).
+
+    The view frames everything drawn (seed orbits, launched orbits, overlays) after each
+    redraw, unless the user zoomed or panned (ipympl's toolbar): a view the user set is kept
+    until "full view" or the toolbar's home button. ``cached`` (a ``CachedView`` of a
+    ``SectionPoints``) starts the explorer at a paper-scale section from the disk cache."""
 
     def __init__(
         self,
@@ -43,7 +50,10 @@ class SectionExplorer(Explorer):
         ranges: dict | None = None,
         max_launched: int = 4,
         delay: float | None = None,
+        cached: CachedView | None = None,
     ) -> None:
+        if cached is not None and cached.cached:
+            params, x_range = cached.params, cached.x_range
         if not (x_range[0] < x_range[1] < 1):
             raise ValueError(f"x_range = {x_range} is out of range: x_min < x_max < 1")
         if seeds < 1 or max_launched < 1:
@@ -53,6 +63,8 @@ class SectionExplorer(Explorer):
         self.launched: list[tuple[float, float]] = []
         self.launch_reports: list[str] = []
         self._orbit_cache = Recent()
+        self.cached = cached
+        self._auto_view: tuple | None = None  # the limits the last redraw chose
         controls = model_sliders(params, ranges)
         controls["periods"] = slider("periods", periods, 10, 3000, 10, integer=True)
         controls["overlay"] = widgets.SelectMultiple(
@@ -61,7 +73,11 @@ class SectionExplorer(Explorer):
         controls["overlay"].add_class("pullin-overlay")
         self.clear_button = widgets.Button(description="clear clicks")
         self.clear_button.on_click(lambda _: self.clear_launched())
-        super().__init__(controls, (6.4, 5.0), extra=[self.clear_button], delay=delay)
+        self.full_button = widgets.Button(description="full view")
+        self.full_button.on_click(lambda _: self.full_view())
+        buttons = widgets.HBox([self.clear_button, self.full_button])
+        super().__init__(controls, (6.4, 5.0), extra=[buttons], delay=delay)
+        self._start = self._state()
         self.ax = self.axes[0]
         self.ax.set_xlabel("x")
         self.ax.set_ylabel("v = x'")
@@ -69,7 +85,50 @@ class SectionExplorer(Explorer):
         self.launch_artists = self.ax.plot([], [], "o", ms=2.5, color="#d62728", zorder=3)[0]
         self.orbit_artists: list = []
         self.canvas.mpl_connect("button_press_event", self._on_click)
+        toolbar = self.canvas.toolbar
+        if toolbar is not None:  # the toolbar's home button: the full view of what is drawn
+            toolbar.home = lambda *_: self.full_view()
         self.refresh()
+
+    def _state(self) -> tuple:
+        return (self.params, self.value("periods"))
+
+    @property
+    def showing_cached(self) -> bool:
+        """Whether the section drawn is the cached paper-scale one (no control changed)."""
+        return self.cached is not None and self.cached.cached and self._state() == self._start
+
+    @property
+    def user_view(self) -> bool:
+        """Whether the user moved the view (toolbar zoom or pan) since the last redraw."""
+        if self._auto_view is None:
+            return False
+        now = (*self.ax.get_xlim(), *self.ax.get_ylim())
+        return not np.allclose(now, self._auto_view, rtol=1e-9, atol=1e-12)
+
+    def full_view(self) -> None:
+        """Frame everything drawn (what "full view" and the toolbar's home button do)."""
+        if self._auto_view is not None:
+            x0, x1, y0, y1 = self._auto_view
+            self.ax.set_xlim(x0, x1)
+            self.ax.set_ylim(y0, y1)
+        toolbar = self.canvas.toolbar
+        if toolbar is not None:
+            toolbar.update()  # a fresh zoom history, whose home is this view
+        self.canvas.draw_idle()
+
+    def _frame(self, points: np.ndarray) -> None:
+        """Choose the limits that frame ``points``; apply them unless the user set a view."""
+        if not len(points):
+            return
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        pad = VIEW_PAD * (hi - lo) + 1e-3
+        view = (lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1])
+        keep = self.user_view
+        self._auto_view = view
+        if not keep:
+            self.ax.set_xlim(view[0], view[1])
+            self.ax.set_ylim(view[2], view[3])
 
     def periodic_orbits(self, params: Params, n: int) -> list[PeriodicOrbit]:
         """The nT orbits near the section's x range (cached per parameters): for n = 1 from
@@ -123,10 +182,17 @@ class SectionExplorer(Explorer):
             return f"{head} for {n} periods, not near a periodic orbit of period <= 20"
         return f"{head} for {n} periods, ends near a {po.period}T orbit ({po.kind.name.lower()})"
 
-    def draw(self) -> str:
-        params, periods = self.params, self.value("periods")
+    def _seed_section(self, params: Params, periods: int):
+        """(points, orbit index of each point, bounded count, seeds, periods) of the seed
+        orbits: the cached section's while it is shown."""
+        if self.showing_cached:
+            section, periods = self.cached.result, self.cached.periods
+            n_bounded = int(section.bounded.sum())
+            return section.points, section.orbit, n_bounded, section.bounded.size, periods
         x0 = np.linspace(*self.x_range, self.seeds)
-        orbits = section_orbits(params, x0, np.zeros_like(x0), periods, steps_per_period=self.N)
+        orbits = section_orbits(
+            params, x0, np.zeros_like(x0), periods, steps_per_period=self.N, progress=False
+        )
         bounded = [o for o in orbits if o.fate == Fate.BOUNDED]
         pts = np.concatenate([o.points for o in bounded]) if bounded else np.empty((0, 2))
         hue = (
@@ -134,11 +200,17 @@ class SectionExplorer(Explorer):
             if bounded
             else np.empty(0)
         )
+        return pts, hue, len(bounded), self.seeds, periods
+
+    def draw(self) -> str:
+        params = self.params
+        pts, hue, n_bounded, seeds, shown = self._seed_section(params, self.value("periods"))
+        periods = self.value("periods")  # of the launched orbits
         self.section_points = pts
         self.cloud.set_offsets(pts)
         self.cloud.set_array(hue)
         self.cloud.set_cmap("viridis")
-        self.cloud.set_clim(0, max(len(bounded) - 1, 1))
+        self.cloud.set_clim(0, max(n_bounded - 1, 1))
         for artist in self.orbit_artists:
             artist.remove()
         self.orbit_artists = []
@@ -159,7 +231,11 @@ class SectionExplorer(Explorer):
                 )
         launched = (
             section_orbits(
-                params, *np.array(self.launched).reshape(-1, 2).T, periods, steps_per_period=self.N
+                params,
+                *np.array(self.launched).reshape(-1, 2).T,
+                periods,
+                steps_per_period=self.N,
+                progress=False,
             )
             if self.launched
             else []
@@ -169,18 +245,20 @@ class SectionExplorer(Explorer):
         ]
         lp = np.concatenate([o.points for o in launched]) if launched else np.empty((0, 2))
         self.launch_artists.set_data(lp[:, 0], lp[:, 1])
-        everything = np.concatenate([pts, lp]) if len(lp) else pts
-        if len(everything):
-            pad = 0.05 * (np.ptp(everything, axis=0) + 1e-3)
-            self.ax.set_xlim(everything[:, 0].min() - pad[0], everything[:, 0].max() + pad[0])
-            self.ax.set_ylim(everything[:, 1].min() - pad[1], everything[:, 1].max() + pad[1])
+        overlays = [o.points for found in self.overlaid.values() for o in found]
+        self._frame(np.concatenate([pts, lp.reshape(-1, 2), *overlays]))
         self.ax.set_title(
-            f"omega = {params.omega:.4g}, c = {params.c:.4g}: {len(bounded)} of {self.seeds} "
-            f"seeds bounded for {periods} periods"
+            f"omega = {params.omega:.4g}, c = {params.c:.4g}: {n_bounded} of {seeds} "
+            f"seeds bounded for {shown} periods"
         )
         kinds = "; ".join(
             f"{n}T: " + (", ".join(o.kind.name.lower() for o in found) or "none found")
             for n, found in self.overlaid.items()
         )
-        parts = [f"{len(bounded)}/{self.seeds} seeds bounded", kinds, *self.launch_reports[-1:]]
+        note = ""
+        if self.cached is not None and self._state() == self._start:
+            note = self.cached.note(f"{self.seeds} seeds, {periods} periods")
+            if self.cached.cached:
+                note += f"; a change recomputes {self.seeds} seeds, {periods} periods"
+        parts = [note, f"{n_bounded}/{seeds} seeds bounded", kinds, *self.launch_reports[-1:]]
         return " · ".join(html.escape(p) for p in parts if p)

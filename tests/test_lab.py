@@ -1,0 +1,325 @@
+"""JupyterLab without surprises (``make lab``, ``make sync``, notebooks opened by hand):
+
+- ``make sync`` (jupytext pairs every notebook, touching each .py) leaves ``make figures``
+  with nothing to do when the executed notebooks are current; editing a notebook's content
+  makes exactly that notebook due; editing the widgets or an explorer cell makes none due;
+- a notebook opened by hand runs its parameters cell: its defaults are the quick profile,
+  exactly, and the pipeline's keys are in no YAML file;
+- the explorers look up the paper-scale results under the very inputs the notebooks cache
+  them with;
+- ``make lab``'s command line, what it prints, and the lab settings it relies on.
+"""
+
+import ast
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import jupytext
+import numpy as np
+import pytest
+import yaml
+
+from pullin.paper import lab
+from pullin.paper.notebook import PIPELINE_KEYS
+from pullin.paper.pipeline import ROOT
+
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
+COPIED = ("Makefile", "notebooks", "params", "src", "environment.lock", "pyproject.toml", "jupytext.toml")
+
+
+# --- make sync and make figures ---------------------------------------------------------------
+
+
+@pytest.fixture
+def project(tmp_path):
+    """A copy of the project (the files make reads) sharing the environment, with the quick
+    profile's executed notebooks present and newer than their content stamps."""
+    for name in COPIED:
+        source, target = ROOT / name, tmp_path / name
+        if source.is_dir():
+            shutil.copytree(source, target, ignore=shutil.ignore_patterns("__pycache__", "*.ipynb"))
+        else:
+            shutil.copy2(source, target)
+    (tmp_path / ".venv").symlink_to(ROOT / ".venv")
+    # the environment is current: what it was built from is older than its stamp
+    installed = (ROOT / ".venv" / ".installed").stat().st_mtime
+    for name in ("environment.lock", "pyproject.toml"):
+        os.utime(tmp_path / name, (installed - 60, installed - 60))
+    _make(tmp_path, "-n", "help")  # reading the Makefile writes the stamps
+    stamps = sorted((tmp_path / "build" / "stamps" / "quick").glob("*.digest"))
+    assert [s.stem for s in stamps] == [nb.stem for nb in NOTEBOOKS]
+    executed = tmp_path / "build" / "executed" / "quick"
+    executed.mkdir(parents=True)
+    newer = max(s.stat().st_mtime for s in stamps) + 5
+    for nb in NOTEBOOKS:  # need not be executed: make compares times
+        (executed / f"{nb.stem}.ipynb").write_text("{}")
+        os.utime(executed / f"{nb.stem}.ipynb", (newer, newer))
+    return tmp_path
+
+
+def _make(root: Path, *args: str) -> str:
+    env = {
+        **os.environ,
+        "NUMBA_CACHE_DIR": str(ROOT / ".numba_cache"),
+        "PULLIN_CACHE_DIR": str(root / "build" / "cache"),
+        "MAKEFLAGS": "",
+        "MAKELEVEL": "",
+    }
+    done = subprocess.run(
+        ["make", "--no-print-directory", "PROFILE=quick", *args],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    return done.stdout
+
+
+def _due(root: Path) -> list[str]:
+    """The notebooks ``make figures PROFILE=quick`` would run (from ``make -n``)."""
+    dry = _make(root, "-n", "figures")
+    return re.findall(r"pullin\.paper\.pipeline notebooks/(\S+)\.py --profile quick", dry)
+
+
+def test_make_sync_makes_no_notebook_due(project):
+    assert _due(project) == []
+    before = {p.name: p.read_bytes() for p in (project / "notebooks").glob("*.py")}
+    _make(project, "sync")
+    paired = sorted(p.stem for p in (project / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+    assert paired == [nb.stem for nb in NOTEBOOKS]  # jupytext did pair them
+    assert _due(project) == []
+    # jupytext rewrites nothing of the sources it pairs (only their timestamps)
+    assert {p.name: p.read_bytes() for p in (project / "notebooks").glob("*.py")} == before
+    _make(project, "sync")  # again, with the .ipynb present: still nothing due
+    assert _due(project) == []
+
+
+def test_editing_a_notebook_makes_exactly_that_one_due(project):
+    _make(project, "sync")
+    nb = project / "notebooks" / "04_amplitudes.py"
+    stat = nb.stat()
+    nb.write_text(nb.read_text().replace("# ## What the picture depends on", "# ## What it depends on"))
+    os.utime(nb, (stat.st_atime, stat.st_mtime))  # the content changed, not the timestamp
+    assert _due(project) == ["04_amplitudes"]
+
+
+def test_editing_the_widgets_or_an_explorer_cell_makes_none_due(project):
+    for module in (project / "src" / "pullin" / "widgets").glob("*.py"):
+        module.write_text(module.read_text() + "\n# edited\n")
+    (project / "src" / "pullin" / "paper" / "lab.py").write_text(
+        (project / "src" / "pullin" / "paper" / "lab.py").read_text() + "\n# edited\n"
+    )
+    nb = project / "notebooks" / "05_basins.py"
+    nb.write_text(nb.read_text().replace("periods=600,", "periods=800,"))
+    assert _due(project) == []
+
+
+# --- a notebook opened by hand ------------------------------------------------------------------
+
+
+def _defaults(notebook: Path) -> dict:
+    """The values of the annotated assignments of the cell tagged ``parameters``."""
+    nb = jupytext.read(notebook)
+    (cell,) = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+    tree = ast.parse(cell.source)
+    return {
+        node.target.id: ast.literal_eval(node.value)
+        for node in tree.body
+        if isinstance(node, ast.AnnAssign)
+    }
+
+
+def _same(a, b) -> bool:
+    """Equal and of the same types, recursively (1 is not 1.0 here)."""
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return type(a) is type(b) and a == b
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
+def test_the_parameters_cell_defaults_are_the_quick_profile(notebook):
+    defaults = _defaults(notebook)
+    quick = yaml.safe_load((ROOT / "params" / "quick" / f"{notebook.stem}.yaml").read_text())
+    assert set(PIPELINE_KEYS) <= set(defaults)
+    assert defaults["interactive"] is True and defaults["params_file"] == ""
+    own = {k: v for k, v in defaults.items() if k not in PIPELINE_KEYS}
+    assert own == quick
+    differ = sorted(k for k in own if not _same(own[k], quick[k]))
+    assert not differ, f"types differ for {differ}"
+
+
+@pytest.mark.parametrize("profile", ["paper", "quick"])
+def test_no_params_file_sets_a_pipeline_key(profile):
+    for notebook in NOTEBOOKS:
+        loaded = yaml.safe_load((ROOT / "params" / profile / f"{notebook.stem}.yaml").read_text())
+        assert not set(loaded) & set(PIPELINE_KEYS), notebook.stem
+
+
+def _explorer_cell(notebook: Path) -> str:
+    nb = jupytext.read(notebook)
+    (cell,) = [c for c in nb.cells if "explorer" in c.metadata.get("tags", [])]
+    assert cell is nb.cells[-1]
+    return cell.source
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
+def test_explorer_cells_run_only_interactively(notebook):
+    source = _explorer_cell(notebook)
+    assert source.startswith("if cfg.interactive:") and "display(explorer)" in source
+
+
+# --- the explorers' cache keys are the notebooks' ---------------------------------------------
+
+
+def _notebook_functions(name: str, tmp_path, monkeypatch) -> tuple[dict, list]:
+    """Run notebook ``name``'s parameters cell (with the paper profile's values) and its first
+    code cell (imports, checks, helper functions), with ``cached_result`` recording the cache
+    entries asked for instead of computing them."""
+    import pullin.cache
+
+    asked = []
+
+    def record(entry, inputs, compute, *, code="pullin", directory=None):
+        asked.append(pullin.cache.cache_path(entry, inputs, directory, code))
+        return None
+
+    monkeypatch.setattr(pullin.cache, "cached_result", record)
+    nb = jupytext.read(ROOT / "notebooks" / f"{name}.py")
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    namespace: dict = {}
+    exec(code[0].source, namespace)
+    namespace.update(lab.paper_parameters(name), figure_dir=str(tmp_path), interactive=False)
+    exec(code[1].source, namespace)
+    return namespace, asked
+
+
+def test_the_explorers_look_up_the_notebooks_paper_cache_entries(tmp_path, monkeypatch):
+    monkeypatch.setenv("PULLIN_CACHE_DIR", str(tmp_path / "cache"))
+    paths = {}
+
+    def where(view_function, *args):
+        import pullin.cache
+
+        seen = []
+        real = pullin.cache.is_cached
+
+        def spy(entry, inputs, *, code="pullin", directory=None):
+            seen.append(pullin.cache.cache_path(entry, inputs, directory, code))
+            return real(entry, inputs, code=code, directory=directory)
+
+        monkeypatch.setattr(pullin.cache, "is_cached", spy)
+        view = view_function(*args)
+        monkeypatch.setattr(pullin.cache, "is_cached", real)
+        assert not view.cached  # an empty cache
+        return seen[0]
+
+    ns, asked = _notebook_functions("03_pss", tmp_path, monkeypatch)
+    for omega in (1.3, 1.21):
+        ns["sections"](omega)
+        paths[omega] = where(lab.section_view, omega)
+    assert [paths[1.3], paths[1.21]] == asked
+
+    ns, asked = _notebook_functions("04_amplitudes", tmp_path, monkeypatch)
+    cfg = ns["cfg"]
+    ns["amplitude_scan"](cfg.grid, cfg.periods, cfg.steps_per_period)
+    assert asked == [where(lab.amplitude_view)]
+
+    ns, asked = _notebook_functions("05_basins", tmp_path, monkeypatch)
+
+    class Mapper:  # the attractors are not needed to name the entry
+        def __init__(self, *args, **kwargs):
+            pass
+
+    ns["AttractorMapper"] = Mapper
+    ns["labelled"](ns["cfg"].c, ns["cfg"].grid, ns["cfg"].periods)
+    assert asked == [where(lab.basin_view)]
+
+
+def test_a_cached_paper_result_is_found_and_loaded(tmp_path, monkeypatch):
+    """What ``make figures`` leaves in the cache, the explorer view finds (small stand-in
+    results stored under the paper keys)."""
+    from pullin.cache import cached_result
+    from pullin.integrate.ensemble import SectionPoints
+
+    monkeypatch.setenv("PULLIN_CACHE_DIR", str(tmp_path))
+    view = lab.section_view(1.3)
+    assert not view.cached and "not cached: run `make figures`" in view.note("40 seeds")
+    p = lab.paper_parameters("03_pss")
+    x0 = np.linspace(*p["x_range"], p["orbits_per_line"])
+    inputs = {"params": view.params, "x0": x0, "periods": p["periods"], "N": p["steps_per_period"]}
+    stand_in = SectionPoints(np.zeros((3, 2)), np.zeros(3), np.ones(2, dtype=bool))
+    cached_result("pss", inputs, lambda: stand_in, code="pullin.integrate")
+    view = lab.section_view(1.3)
+    assert view.cached and view.periods == p["periods"] and view.params.omega == 1.3
+    np.testing.assert_array_equal(view.result.points, stand_in.points)
+    assert view.note("") == (
+        f"paper-scale section of notebook 03 ({p['orbits_per_line']} orbits, {p['periods']} "
+        "periods) from the cache"
+    )
+
+
+# --- make lab -----------------------------------------------------------------------------------
+
+
+def test_make_lab_runs_the_lab_module():
+    text = (ROOT / "Makefile").read_text()
+    (recipe,) = re.findall(r"^lab:.*\n\t(.*)$", text, flags=re.M)
+    assert recipe.strip() == "$(PY) -m pullin.paper.lab start"
+    (sync,) = re.findall(r"^sync:.*\n\t(.*)$", text, flags=re.M)
+    assert "jupytext --sync notebooks/[0-9][0-9]_*.py" in sync
+
+
+def test_the_command_line_and_what_make_lab_prints(monkeypatch, capsys):
+    argv = lab.command(8888, "abc", Path("/somewhere"))
+    assert argv[:4] == [sys.executable, "-m", "jupyter", "lab"]
+    assert "--notebook-dir=/somewhere" in argv and "--IdentityProvider.token=abc" in argv
+    assert "--ServerApp.port=8888" in argv and "--ServerApp.ip=127.0.0.1" in argv
+    assert ("--allow-root" in argv) == (os.geteuid() == 0)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    if sys.platform.startswith("linux"):
+        assert "--no-browser" in lab.command(1, "t")
+    monkeypatch.setenv("DISPLAY", ":0")
+    assert "--no-browser" not in lab.command(1, "t")
+
+    ran = []
+    monkeypatch.setattr(lab.os, "execv", lambda path, args: ran.append(args))
+    assert lab.main(["start"]) == 0
+    (args,) = ran
+    out = capsys.readouterr().out
+    port = re.search(r"--ServerApp.port=(\d+)", " ".join(args)).group(1)
+    token = re.search(r"--IdentityProvider.token=(\w+)", " ".join(args)).group(1)
+    assert f"http://127.0.0.1:{port}/lab?token={token}" in out and len(token) == 32
+    assert "kernel: 'Python (pullin)'" in out
+    assert f"--notebook-dir={ROOT / 'notebooks'}" in args
+    assert lab.main(["nonsense"]) == 2
+
+
+def test_settings_merge_into_the_environments_overrides(tmp_path, monkeypatch):
+    target = tmp_path / "share" / "jupyter" / "lab" / "settings" / "overrides.json"
+    monkeypatch.setattr(lab.sys, "prefix", str(tmp_path))
+    target.parent.mkdir(parents=True)
+    target.write_text(json.dumps({"@jupyterlab/apputils-extension:themes": {"theme": "x"}}))
+    assert lab.write_settings() == target
+    written = json.loads(target.read_text())
+    assert written["@jupyterlab/apputils-extension:themes"] == {"theme": "x"}
+    assert written["@jupyterlab/apputils-extension:notification"] == {
+        "fetchNews": "false",
+        "checkForUpdates": False,
+    }
+    lab.write_settings()  # idempotent
+    assert json.loads(target.read_text()) == written
+
+
+def test_the_environment_has_the_project_lab_settings():
+    """``make env`` wrote them (the browser test checks that JupyterLab obeys them)."""
+    path = Path(sys.prefix) / "share" / "jupyter" / "lab" / "settings" / "overrides.json"
+    notification = json.loads(path.read_text())["@jupyterlab/apputils-extension:notification"]
+    assert notification["fetchNews"] == "false" and notification["checkForUpdates"] is False
