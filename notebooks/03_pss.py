@@ -181,6 +181,7 @@ if cfg.interactive:
         section4(cfg.omegas[-1]),
         x_range=tuple(cfg.x_range),
         periods=min(cfg.periods, 300),
+        steps_per_period=N,
         cached=section_view(cfg.omegas[-1]),
     )
     display(explorer)

@@ -19,11 +19,12 @@
 # The amplitude max |x(t)| of the solution from each initial condition of an equally spaced
 # grid over (-0.4, 0.55) x (-0.4, 0.4) (500 x 500 in the paper profile), at
 # (alpha, Vd, f, omega, c) = (0.5, 0.01, 0.3, 1.3, 0); initial conditions whose solution leaves
-# (pulls in, or escapes) are left white, the T-periodic point and the 3T chain are marked. Beside
+# (pulls in, or escapes) are drawn in the pull-in colour of every figure (the paper leaves them
+# white), the T-periodic point and the 3T chain are marked. Beside
 # it, a convergence study: the bounded fraction against the horizon and against the step, so a
 # reader knows what the picture depends on.
 #
-# The paper says the white points "run away to infinity". They do not: on this domain every
+# The paper says these points "run away to infinity". They do not: on this domain every
 # solution that leaves does so by **pull-in** (x -> 1); none escapes to x -> -inf (the
 # fate labels tell the two apart, and the table below counts both).
 #
@@ -45,7 +46,7 @@ horizons: list[int] = [50, 100, 300]  # horizons of the convergence study
 step_grid: int = 30  # initial conditions per axis of the step study
 step_periods: int = 100  # horizon of the step study
 steps: list[int] = [64, 128]  # steps per period of the step study
-steps_per_period: int = 128  # steps per period of the map
+steps_per_period: int = 64  # steps per period of the map (the step check below)
 
 # %%
 import numpy as np
@@ -54,6 +55,7 @@ from pullin import Fate, Params, central_orbit, scan, symmetric_orbits
 from pullin.cache import cached_result
 from pullin.paper import figures_maps as figures
 from pullin.paper.notebook import Outputs, check_parameters
+from pullin.paper.pins import TOLERANCES
 from pullin.paper.plotting import apply_style
 
 cfg = check_parameters(
@@ -93,7 +95,7 @@ with cfg.requires("the central T orbit inside the domain"):
 three = symmetric_orbits(p, 3, tuple(cfg.x_range), steps_per_period=cfg.steps_per_period)
 xs, vs = np.linspace(*cfg.x_range, cfg.grid), np.linspace(*cfg.v_range, cfg.grid)
 title = rf"$\omega$ = {cfg.omega}, c = 0, {cfg.grid}$^2$ ICs, {cfg.periods} periods; "
-fig = figures.amplitude_map(xs, vs, amp.fate, amp.amplitude, T, three, title + "white: pull-in")
+fig = figures.amplitude_map(xs, vs, amp.fate, amp.amplitude, T, three, title + "orange: pull-in")
 out.figure(fig, "amplitude_map")
 
 # %% [markdown]
@@ -119,6 +121,10 @@ study["labels_differing_from_finest_step"] = [
 ]
 print("against the horizon:", [(r[1], round(r[4], 4)) for r in rows if r[0] == "horizon"])
 print("against the step:", [(r[2], round(r[4], 4)) for r in rows if r[0] == "step"], flips)
+# the step check: N moves the bounded fraction by less than its pin (tests/test_pins.py)
+by_N = {r[2]: r[4] for r in rows if r[0] == "step"}
+pinned = TOLERANCES["bounded_fraction_40"]
+assert all(pinned.allows(f, by_N[max(by_N)]) for f in by_N.values()), by_N
 out.table("amplitude_convergence", study)
 out.table(
     "amplitude_fates",
@@ -158,6 +164,11 @@ if cfg.interactive:
 
     # starts from the paper-scale map when `make figures` left it in the cache
     explorer = MapExplorer(
-        p, x_range=cfg.x_range, v_range=cfg.v_range, quantity="amplitude", cached=amplitude_view()
+        p,
+        x_range=cfg.x_range,
+        v_range=cfg.v_range,
+        quantity="amplitude",
+        steps_per_period=cfg.steps_per_period,
+        cached=amplitude_view(),
     )
     display(explorer)

@@ -18,7 +18,8 @@
 #
 # Every initial condition of a grid over (-0.41, 0.55) x (-0.41, 0.41) (500 x 500 in the paper
 # profile) is labelled by the attractor it settles on (the central T orbit blue, the 3T orbit
-# red, any other attractor found by the fallback in its own colour), or by pull-in (white),
+# red, any other attractor found by the fallback in its own colour), or by pull-in (the
+# pull-in colour of every figure; white in the paper),
 # escape to -inf, or UNSETTLED at the horizon (black). A trajectory stops as soon as its fate
 # is certain: when it pulls in or escapes (proved rules, `pullin.fates`) or when it enters a
 # capture ellipse around a stable orbit, which P^n maps into itself while contracting (a
@@ -45,7 +46,8 @@ periods: int = 4000  # horizon at c 0.001 (scaled as 1/c in the damping sweep)
 discover_samples: int = 10  # unsettled trajectories examined for unknown attractors
 sweep_dampings: list[float] = [0.002, 0.006]  # c values of the damping sweep
 sweep_grid: int = 20  # initial conditions per axis of the damping sweep
-steps_per_period: int = 128  # integration steps per forcing period
+steps_per_period: int = 64  # integration steps per forcing period (the step check below)
+step_grid: int = 20  # initial conditions per axis of the step check
 
 # %%
 import numpy as np
@@ -54,6 +56,7 @@ from pullin import AttractorMapper, Params, critical_damping, symmetric_orbits
 from pullin.cache import cached_result
 from pullin.paper import figures_maps as figures
 from pullin.paper.notebook import Outputs, check_parameters
+from pullin.paper.pins import step_check
 from pullin.paper.plotting import apply_style
 
 cfg = check_parameters(
@@ -64,6 +67,7 @@ cfg = check_parameters(
         "discover_samples": (0, 10_000),
         "sweep_dampings": (1e-6, 1.0),
         "sweep_grid": (2, 4000),
+        "step_grid": (2, 1000),
     },
 )
 apply_style()
@@ -71,7 +75,7 @@ out = Outputs(
     cfg.figure_dir,
     "05_basins",
     figures=["basins_fig7", "basins_vs_damping"],
-    tables=["basin_fractions", "basin_fraction_errors", "basins_vs_damping"],
+    tables=["basin_fractions", "basin_fraction_errors", "basins_vs_damping", "basins_step_check"],
 )
 N = cfg.steps_per_period
 
@@ -139,6 +143,23 @@ out.table(
 assert fractions["ESCAPED"] == 0.0
 
 # %% [markdown]
+# **The step check.** The fractions on a `step_grid`^2 grid at N and 2N steps per period move
+# by less than their pin (`pullin.paper.pins`, three labels of a 30^2 grid).
+
+# %%
+Xs, Vs = np.meshgrid(np.linspace(*cfg.x_range, cfg.step_grid), np.linspace(*cfg.v_range, cfg.step_grid))
+
+
+def fractions_at(n):
+    mapper = AttractorMapper(model(cfg.c), cfg.periods, discover=0, steps_per_period=n)
+    return mapper.basins_fractions(Xs, Vs)
+
+
+steps = step_check(fractions_at, N, {k: "basin_fraction_30" for k in ("T", "3T", "PULL_IN")})
+out.table("basins_step_check", steps.table())
+assert all(steps.passes), steps
+
+# %% [markdown]
 # ## Beyond the paper: the 3T basin as c approaches the 3T fold
 #
 # The horizon is scaled as 1/c (the settling time grows so), with at least 200 periods; the
@@ -186,6 +207,7 @@ if cfg.interactive:
         v_range=cfg.v_range,
         quantity="basins",
         periods=600,
+        steps_per_period=N,
         cached=basin_view(),
     )
     display(explorer)

@@ -283,6 +283,7 @@ if cfg.interactive:
         section4(cfg.study_omega),
         overlay=(3, 4),
         periods=300,
+        steps_per_period=N,
         cached=section_view(cfg.study_omega),
     )
     display(explorer)

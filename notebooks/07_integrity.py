@@ -178,6 +178,7 @@ if cfg.interactive:
         x_range=cfg.x_range,
         v_range=cfg.v_range,
         quantity="amplitude",
+        steps_per_period=cfg.steps_per_period,
         cached=amplitude_view(),
     )
     display(explorer)

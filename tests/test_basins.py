@@ -33,6 +33,28 @@ def test_capture_ellipses_are_mapped_into_themselves(fig7):
             assert np.all(np.hypot(*image.T) <= a.contraction * np.hypot(*w.T) + 1e-12)
 
 
+def test_outer_regions_lead_into_the_inner_ellipses(fig7):
+    """The second stage: random points of each outer ellipse (not the sampled rings) reach the
+    core of an inner ellipse within the attractor's entry periods (+ 10 %), staying bounded."""
+    p, *atts = fig7
+    rng = np.random.default_rng(2)
+    for a in atts:
+        assert a.radius < a.outer_radius <= 0.2 and a.entry_periods > 0
+        for centre, inv in zip(a.centres, a.inverse, strict=True):
+            w = rng.uniform(-1, 1, (80, 2))
+            w = w[np.hypot(*w.T) <= 1] * a.outer_radius
+            z = centre + w @ np.linalg.inv(inv).T
+            n = a.orbit.period
+            img = stroboscopic_map(p, z[:, 0], z[:, 1], n * -(-int(1.1 * a.entry_periods) // n))
+            assert np.all(img.fate == 0)
+            end = np.column_stack([img.x, img.v])
+            inner = np.min(
+                [np.hypot(*((end - c) @ iv.T).T) for c, iv in zip(a.centres, a.inverse, strict=True)],
+                axis=0,
+            )
+            assert np.all(inner <= 0.5 * a.radius)
+
+
 def test_labels_agree_with_long_plain_integration(fig7):
     p, T, three = fig7
     X, V = np.meshgrid(np.linspace(-0.41, 0.55, 14), np.linspace(-0.41, 0.41, 14))
@@ -102,12 +124,18 @@ def test_the_discretisation_must_match(fig7):
         discover(p, res, [coarse])
 
 
-def test_mapper_at_another_step_finds_its_own_attractors(fig7):
-    p, _, _ = fig7
+def test_mapper_at_another_step_finds_and_discovers_its_own_attractors(fig7):
+    """At N = 64 the mapper's attractors and the ones discovery adds are found at N = 64."""
+    p, T, _ = fig7
     mapper = AttractorMapper(p, 200, steps_per_period=64, discover=0)
     assert [a.orbit.steps_per_period for a in mapper.attractors] == [64, 64]
     X, V = np.meshgrid(np.linspace(-0.1, 0.1, 3), np.linspace(-0.1, 0.1, 3))
     assert mapper.basins_of_attraction(X, V).steps_per_period == 64
+    T64 = attractor("T", find_orbit(p, 1, (0.03, 0.0), steps_per_period=64))
+    X, V = np.meshgrid(np.linspace(-0.3, 0.3, 8), np.linspace(-0.3, 0.3, 8))
+    found = AttractorMapper(p, 3000, attractors=[T64], discover=20, steps_per_period=64)
+    found.basins_of_attraction(X, V)
+    assert [(a.name, a.orbit.steps_per_period) for a in found.discovered] == [("3T", 64)]
 
 
 def test_an_unstable_orbit_has_no_basin(fig7):

@@ -16,7 +16,6 @@ import re
 import secrets
 import socket
 import subprocess
-import sys
 import time
 import urllib.request
 from pathlib import Path
@@ -43,8 +42,8 @@ CHROMIUM_FLAGS = [
 NOTEBOOKS = ("03_pss", "04_amplitudes", "05_basins")  # section, amplitude and basin maps
 RUN_TIMEOUT_MS = 300_000  # kernel start, the quick notebook and numba's first load
 REDRAW_TIMEOUT_MS = 60_000
-# a label of the basin map, by name (the attractors are named nT, nT-b, ...)
-LABEL = r"(\d+T(-[a-z])?|PULL_IN|ESCAPED|UNSETTLED)"
+# a label of the basin map, by name (the attractors are named T, nT, nT-b, ...)
+LABEL = r"((\d+)?T(-[a-z])?|PULL_IN|ESCAPED|UNSETTLED)"
 
 
 def _free_port() -> int:
@@ -275,8 +274,11 @@ def _use_the_basin_map(page, lab) -> None:
     at = (cbox["x"] + cbox["width"] * 0.4, cbox["y"] + cbox["height"] * 0.5)
     page.mouse.move(*at)
     footer = page.locator(".jupyter-matplotlib-footer").last
-    expect(footer).to_contain_text(re.compile(rf"\[{LABEL}\]"), timeout=REDRAW_TIMEOUT_MS)
-    assert not re.search(r"\[-?\d", footer.inner_text()), footer.inner_text()
+    deadline = time.monotonic() + REDRAW_TIMEOUT_MS / 1000
+    while not re.search(rf"\[{LABEL}\]", footer.text_content() or ""):
+        assert time.monotonic() < deadline, f"cursor readout: {footer.text_content()!r}"
+        page.wait_for_timeout(200)
+    assert not re.search(r"\[-?\d", footer.text_content()), footer.text_content()
 
     # a click launches a trajectory from that start and reports its label by name
     page.mouse.click(*at)

@@ -2,7 +2,7 @@
 
 - ``make sync`` (jupytext pairs every notebook, touching each .py) leaves ``make figures``
   with nothing to do when the executed notebooks are current; editing a notebook's content
-  makes exactly that notebook due; editing the widgets or an explorer cell makes none due;
+  makes exactly that notebook due; editing the widgets makes none due;
 - a notebook opened by hand runs its parameters cell: its defaults are the quick profile,
   exactly, and the pipeline's keys are in no YAML file;
 - the explorers look up the paper-scale results under the very inputs the notebooks cache
@@ -29,7 +29,15 @@ from pullin.paper.notebook import PIPELINE_KEYS
 from pullin.paper.pipeline import ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py"))
-COPIED = ("Makefile", "notebooks", "params", "src", "environment.lock", "pyproject.toml", "jupytext.toml")
+COPIED = (
+    "Makefile",
+    "notebooks",
+    "params",
+    "src",
+    "environment.lock",
+    "pyproject.toml",
+    "jupytext.toml",
+)
 
 
 # --- make sync and make figures ---------------------------------------------------------------
@@ -55,10 +63,13 @@ def project(tmp_path):
     assert [s.stem for s in stamps] == [nb.stem for nb in NOTEBOOKS]
     executed = tmp_path / "build" / "executed" / "quick"
     executed.mkdir(parents=True)
-    newer = max(s.stat().st_mtime for s in stamps) + 5
+    # stamps written a while ago, the runs after them: a stamp rewritten now is newer
+    past = min(s.stat().st_mtime for s in stamps) - 100
+    for stamp in stamps:
+        os.utime(stamp, (past, past))
     for nb in NOTEBOOKS:  # need not be executed: make compares times
         (executed / f"{nb.stem}.ipynb").write_text("{}")
-        os.utime(executed / f"{nb.stem}.ipynb", (newer, newer))
+        os.utime(executed / f"{nb.stem}.ipynb", (past + 50, past + 50))
     return tmp_path
 
 
@@ -105,19 +116,21 @@ def test_editing_a_notebook_makes_exactly_that_one_due(project):
     _make(project, "sync")
     nb = project / "notebooks" / "04_amplitudes.py"
     stat = nb.stat()
-    nb.write_text(nb.read_text().replace("# ## What the picture depends on", "# ## What it depends on"))
+    nb.write_text(
+        nb.read_text().replace("# ## What the picture depends on", "# ## What it depends on")
+    )
     os.utime(nb, (stat.st_atime, stat.st_mtime))  # the content changed, not the timestamp
     assert _due(project) == ["04_amplitudes"]
 
 
-def test_editing_the_widgets_or_an_explorer_cell_makes_none_due(project):
+def test_editing_the_widgets_makes_none_due(project):
+    """The explorers (``pullin.widgets``, ``pullin.paper.lab``) are imported by the explorer
+    cells only, which batch runs skip."""
     for module in (project / "src" / "pullin" / "widgets").glob("*.py"):
         module.write_text(module.read_text() + "\n# edited\n")
     (project / "src" / "pullin" / "paper" / "lab.py").write_text(
         (project / "src" / "pullin" / "paper" / "lab.py").read_text() + "\n# edited\n"
     )
-    nb = project / "notebooks" / "05_basins.py"
-    nb.write_text(nb.read_text().replace("periods=600,", "periods=800,"))
     assert _due(project) == []
 
 

@@ -93,6 +93,14 @@ def test_figures_hold_only_what_the_parameters_determine():
         assert not re.search(r"wall|seconds|\btime\b|_s\b", header), csv.name
 
 
+def test_committed_tables_have_no_duplicate_rows():
+    """One row per orbit point, per parameter, per case: pss_chains.csv once had every orbit's
+    points twice (notebook 03 appended them before and after its plotting branch)."""
+    for csv in (ROOT / "figures").glob("*.csv"):
+        rows = csv.read_text().splitlines()[1:]
+        assert len(rows) == len(set(rows)), f"{csv.name} has duplicated rows"
+
+
 def _run_with(tmp_path, notebook: str, **changes):
     loaded = yaml.safe_load((ROOT / "params" / "quick" / f"{notebook}.yaml").read_text())
     loaded.update(changes)

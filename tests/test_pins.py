@@ -21,9 +21,18 @@ from pullin.atlas import AtlasSpec, tile
 from pullin.bounds import a_alpha, free_period, range_bound, sknw19_lambda_squared
 from pullin.orbits import continue_orbit, locate_fold, symmetric_orbits
 from pullin.paper.notebook import read_table
+from pullin.paper.pins import TOLERANCES
 from pullin.pull_in import pull_in_voltage
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def pin(got, expected, name: str) -> None:
+    """``got`` equals the committed ``expected`` within the named tolerance (pins.TOLERANCES,
+    which says why it holds)."""
+    tol = TOLERANCES[name]
+    for g, e in zip(np.ravel(got), np.ravel(expected), strict=True):
+        assert tol.allows(float(g), float(e)), f"{name}: {g!r} against {e!r} ({tol.why})"
 
 
 def steps(notebook: str) -> int:
@@ -61,7 +70,7 @@ def test_free_period_from_rest():
     """Notebook 01's lemma T >= pi: the period at half the SKNW19 voltage (Gauss-Legendre
     quadrature, converged to 1e-13; checked against DOP853 events in test_bounds)."""
     lam = 0.5 * math.sqrt(sknw19_lambda_squared(0.5))
-    assert free_period(0.5, lam) == pytest.approx(6.571747822591331, rel=1e-11)
+    pin(free_period(0.5, lam), 6.571747822591331, "free_period")
 
 
 def test_dynamic_pull_in_voltage_from_rest():
@@ -69,13 +78,13 @@ def test_dynamic_pull_in_voltage_from_rest():
     periods): the first lambda of a 200-point grid that pulls in, bisected to 1e-9. A fate
     from rest flips at one voltage; the step error moves that voltage by ~1e-9 relative."""
     lam = pull_in_voltage(0.5, 0.3, 1.3, periods=500, lam_max=2.0, grid=200, rtol=1e-9)
-    assert lam == pytest.approx(0.3306215798854829, rel=1e-6)
+    pin(lam, 0.3306215798854829, "pull_in_voltage")
 
 
 def test_sknw19_by_bisection_on_simulations():
     """Notebook 02: bisection on fates from rest reproduces SKNW19 at alpha = 0.5 (delta = 0)."""
     lam = pull_in_voltage(0.5, 0.0, 1.3, periods=20, lam_max=0.6, grid=60, rtol=1e-11)
-    assert lam**2 == pytest.approx(0.10518838490681645, rel=1e-8)
+    pin(lam**2, 0.10518838490681645, "sknw19_bisection")
 
 
 def test_printed_lemma_3_3_counterexample():
@@ -85,7 +94,7 @@ def test_printed_lemma_3_3_counterexample():
     p = Params.from_lambda_delta(alpha=0.2, lam=0.2, delta=0.5, omega=0.9, c=0.2)
     orbit = find_orbit(p, 1, (0.05, 0.0), steps_per_period=steps("02_graphene_bounds"))
     x = orbit.path().x
-    assert x.max() - x.min() == pytest.approx(0.53619, abs=5e-4)
+    pin(x.max() - x.min(), 0.53619, "swing")
     printed = range_bound(0.2, p.V_min, p.V_max, p.period, p.c, printed=True)
     assert printed == pytest.approx(0.037156193415056354, rel=1e-12)
 
@@ -98,10 +107,10 @@ def test_central_T_orbit():
     2e-11. At c = 1e-3 it leaves the symmetry line by v = 2.5e-5."""
     N = steps("04_amplitudes")
     T0 = find_orbit(section4(1.3), 1, (0.03, 0.0), steps_per_period=N)
-    assert T0.points[0] == pytest.approx([0.03511230985, 0.0], abs=1e-8)
-    assert rotation(T0) == pytest.approx(0.2923092377, abs=1e-7)
+    pin(T0.points[0], [0.03511230985, 0.0], "T_point")
+    pin(rotation(T0), 0.2923092377, "T_rotation")
     T1 = find_orbit(section4(1.3, 1e-3), 1, (0.03, 0.0), steps_per_period=steps("05_basins"))
-    assert T1.points[0] == pytest.approx([0.03511232912, 2.507284814e-05], abs=1e-8)
+    pin(T1.points[0], [0.03511232912, 2.507284814e-05], "T_point")
 
 
 @pytest.mark.parametrize(
@@ -117,10 +126,10 @@ def test_3T_orbits(omega, elliptic_x, elliptic_rotation, hyperbolic_x, hyperboli
     orbits = symmetric_orbits(section4(omega), 3, steps_per_period=steps("03_pss"))
     (elliptic,) = [o for o in orbits if o.stable]
     (hyperbolic,) = [o for o in orbits if not o.stable and abs(on_axis(o) - hyperbolic_x) < 0.01]
-    assert on_axis(elliptic) == pytest.approx(elliptic_x, abs=1e-7)
-    assert rotation(elliptic) == pytest.approx(elliptic_rotation, abs=3e-5)
-    assert on_axis(hyperbolic) == pytest.approx(hyperbolic_x, abs=1e-7)
-    assert abs(hyperbolic.multipliers[0]) == pytest.approx(hyperbolic_mu, rel=1e-3)
+    pin(on_axis(elliptic), elliptic_x, "3T_point")
+    pin(rotation(elliptic), elliptic_rotation, "3T_rotation")
+    pin(on_axis(hyperbolic), hyperbolic_x, "3T_point")
+    pin(abs(hyperbolic.multipliers[0]), hyperbolic_mu, "3T_multiplier")
 
 
 # the damping table of section 4 (notebook 06): the fold c* of each nT orbit, refined by Newton
@@ -128,34 +137,34 @@ def test_3T_orbits(omega, elliptic_x, elliptic_rotation, hyperbolic_x, hyperboli
 # 4th digit. d128 is 7e-8 (3T, omega 1.21), 1.3e-5 (4T), 9e-5 (7T), 2.7e-4 (10T), 4e-7 (3T,
 # omega 1.3) relative.
 FOLDS = [
-    (1.21, 3, (-0.2875627053, 0.1819955955), 1.548047213e-02, 2e-4),
-    (1.21, 4, (-0.08083719059, 0.04679466623), 1.041907377e-04, 2e-4),
-    (1.21, 7, (-0.2118223744, 0.06429948927), 2.226939623e-05, 2e-4),
-    (1.21, 10, (-0.2464900508, 0.05935049684), 9.288942934e-06, 5e-4),
-    (1.3, 3, (-0.1847675007, 0.1214818876), 7.88964857e-03, 2e-4),
+    (1.21, 3, (-0.2875627053, 0.1819955955), 1.548047213e-02, "fold"),
+    (1.21, 4, (-0.08083719059, 0.04679466623), 1.041907377e-04, "fold"),
+    (1.21, 7, (-0.2118223744, 0.06429948927), 2.226939623e-05, "fold"),
+    (1.21, 10, (-0.2464900508, 0.05935049684), 9.288942934e-06, "fold_10T"),
+    (1.3, 3, (-0.1847675007, 0.1214818876), 7.88964857e-03, "fold"),
 ]
 
 
-@pytest.mark.parametrize(("omega", "n", "point", "c_fold", "rtol"), FOLDS)
-def test_fold_dampings(omega, n, point, c_fold, rtol):
+@pytest.mark.parametrize(("omega", "n", "point", "c_fold", "tolerance"), FOLDS)
+def test_fold_dampings(omega, n, point, c_fold, tolerance):
     start = (point[0] * 1.001, point[1])  # Newton from near the fold, not on it
     fold = locate_fold(
         section4(omega), n, "c", start, c_fold * 1.01, steps_per_period=steps("06_damping_thresholds")
     )
-    assert fold.value == pytest.approx(c_fold, rel=rtol)
+    pin(fold.value, c_fold, tolerance)
     assert fold.point == pytest.approx(point, abs=2e-4)
 
 
 def test_fold_table_is_the_committed_one():
     """The committed table (figures/damping_thresholds.csv) holds the pinned folds."""
     table = read_table(ROOT / "figures" / "damping_thresholds.csv")
-    for omega, n, _, c_fold, rtol in FOLDS:
+    for omega, n, _, c_fold, tolerance in FOLDS:
         (row,) = [
             i
             for i in range(len(table["omega"]))
             if table["omega"][i] == omega and table["period"][i] == n
         ]
-        assert table["c_fold"][row] == pytest.approx(c_fold, rel=rtol)
+        pin(table["c_fold"][row], c_fold, tolerance)
 
 
 def test_end_of_the_3T_orbit():
@@ -165,7 +174,7 @@ def test_end_of_the_3T_orbit():
     N = steps("06_damping_thresholds")
     start = next(o for o in symmetric_orbits(section4(1.21), 3, steps_per_period=N) if o.stable)
     branch = continue_orbit(start, "omega", 1.45, max_step=0.05, bounds=(1.2, 1.45))
-    assert branch.folds[0].value == pytest.approx(1.3795783224, abs=1e-5)
+    pin(branch.folds[0].value, 1.3795783224, "orbit_end")
 
 
 # --- section 4: ensembles (tolerances: labels that flip under any perturbation) -----------
@@ -176,7 +185,7 @@ def test_bounded_fraction_on_a_small_grid():
     under any perturbation (N = 128 -> 256 flips 3 of 1600 here): 5 labels of tolerance."""
     X, V = np.meshgrid(np.linspace(-0.4, 0.55, 40), np.linspace(-0.4, 0.4, 40))
     res = scan(section4(1.3), X, V, 300, steps_per_period=steps("04_amplitudes"))
-    assert res.bounded_fraction == pytest.approx(0.72875, abs=5 / 1600)
+    pin(res.bounded_fraction, 0.72875, "bounded_fraction_40")
 
 
 def test_basin_fractions_on_a_small_grid():
@@ -189,9 +198,9 @@ def test_basin_fractions_on_a_small_grid():
     X, V = np.meshgrid(np.linspace(-0.41, 0.55, 30), np.linspace(-0.41, 0.41, 30))
     mapper = AttractorMapper(p, 4000, attractors=[T, three], discover=0, steps_per_period=N)
     fractions = mapper.basins_fractions(X, V)
-    assert fractions["T"] == pytest.approx(0.454444, abs=3 / 900)
-    assert fractions["3T"] == pytest.approx(0.302222, abs=3 / 900)
-    assert fractions["PULL_IN"] == pytest.approx(0.238889, abs=3 / 900)
+    pin(fractions["T"], 0.454444, "basin_fraction_30")
+    pin(fractions["3T"], 0.302222, "basin_fraction_30")
+    pin(fractions["PULL_IN"], 0.238889, "basin_fraction_30")
     assert fractions["ESCAPED"] == 0.0
 
 
@@ -216,5 +225,5 @@ def test_atlas_tile(tmp_path):
         np.isclose(table["omega"], omega, atol=1e-8) & np.isclose(table["f"], f, atol=1e-8)
     )
     assert table["safe_fraction"][row] == pytest.approx(0.832, abs=1e-12)
-    assert got["safe_fraction"] == pytest.approx(0.832, abs=6 / 2500)
-    assert got["integrity_radius"] == pytest.approx(0.4183673469, abs=0.96 / 49)
+    pin(got["safe_fraction"], 0.832, "atlas_safe_fraction")
+    pin(got["integrity_radius"], 0.4183673469, "atlas_integrity_radius")

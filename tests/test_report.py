@@ -130,7 +130,8 @@ def test_the_readme_table_is_read_with_pipes_in_code():
 
 _COLLECT = """() => ({
   images: Array.from(document.images, i => ({
-    alt: i.alt, src: (i.getAttribute('src') || '').slice(0, 32), ok: i.complete && i.naturalWidth > 0
+    alt: i.alt, src: (i.getAttribute('src') || '').slice(0, 32),
+    ok: i.complete && i.naturalWidth > 0
   })),
   links: Array.from(document.querySelectorAll('a[href]'), a => a.getAttribute('href')),
   ids: Array.from(document.querySelectorAll('[id]'), e => e.id),
@@ -183,8 +184,10 @@ def test_the_report_in_chromium(report):
             page.on("pageerror", lambda e: problems.append(f"{current['name']}: {e}"))
             page.on(
                 "request",
-                lambda r: r.url.startswith(("file:", "data:"))
-                or problems.append(f"{current['name']}: fetched {r.url}"),
+                lambda r: (
+                    r.url.startswith(("file:", "data:"))
+                    or problems.append(f"{current['name']}: fetched {r.url}")
+                ),
             )
             page.on("requestfailed", lambda r: problems.append(f"failed: {r.url[:80]}"))
             for name in names:

@@ -160,6 +160,12 @@ def test_map_explorer_amplitude_and_zoom(paper):
     assert_array_equal(ex.data, scan(ex.params, Xz, Vz, 40).amplitude)  # all bounded here
     ex.reset()
     assert ex.region == ex.full and ex.data.shape == (16, 16)
+    assert_allclose(ex.ax.get_xlim(), ex.full[0])
+    ex.ax.set_xlim(0.0, 0.1)  # a view set with the toolbar is kept by a redraw of the map
+    ex.controls["f"].value = 0.3
+    assert_allclose(ex.ax.get_xlim(), (0.0, 0.1))
+    ex.canvas.toolbar.home()  # home: the whole map again
+    assert_allclose((*ex.ax.get_xlim(), *ex.ax.get_ylim()), (*ex.full[0], *ex.full[1]))
     with pytest.raises(ValueError, match="x_max < 1"):
         ex.zoom((0.5, 1.5), (0.0, 0.1))
     with pytest.raises(ValueError, match="quantity = 'phase' is unknown"):
@@ -340,7 +346,9 @@ def test_the_cursor_readout_names_labels_not_codes(paper):
 def test_explorers_start_from_a_cached_view_and_say_so(paper):
     X, V = np.meshgrid(np.linspace(-0.4, 0.55, 16), np.linspace(-0.4, 0.4, 16))
     stored = scan(paper, X, V, 40)
-    view = CachedView("paper-scale map (16^2, 40 periods)", paper, 40, (-0.4, 0.55), (-0.4, 0.4), 16, stored)
+    view = CachedView(
+        "paper-scale map (16^2, 40 periods)", paper, 40, (-0.4, 0.55), (-0.4, 0.4), 16, stored
+    )
     ex = MapExplorer(paper.replace(omega=1.2), resolution=8, periods=20, cached=view)
     assert ex.params == paper and ex.showing_cached and not ex._map_cache  # nothing computed
     assert_array_equal(ex.data, np.where(stored.fate == Fate.BOUNDED, stored.amplitude, np.nan))
@@ -351,7 +359,9 @@ def test_explorers_start_from_a_cached_view_and_say_so(paper):
     ex.controls["omega"].value = 1.3
     assert ex.showing_cached and ex.data.shape == (16, 16)
 
-    missing = CachedView("paper-scale map (500^2, 5000 periods)", paper, 5000, (-0.4, 0.55), (-0.4, 0.4), 500, None)
+    missing = CachedView(
+        "paper-scale map (500^2, 5000 periods)", paper, 5000, (-0.4, 0.55), (-0.4, 0.4), 500, None
+    )
     ex = MapExplorer(paper.replace(omega=1.2), resolution=8, periods=20, cached=missing)
     assert ex.params.omega == 1.2 and ex.data.shape == (8, 8)
     assert (
@@ -369,7 +379,9 @@ def test_explorers_start_from_a_cached_view_and_say_so(paper):
 
     x0 = np.linspace(-0.45, 0.6, 8)
     section = section_points(paper, x0, 0 * x0, 50)
-    view = CachedView("paper-scale section (8 orbits, 50 periods)", paper, 50, (-0.45, 0.6), None, 8, section)
+    view = CachedView(
+        "paper-scale section (8 orbits, 50 periods)", paper, 50, (-0.45, 0.6), None, 8, section
+    )
     ex = SectionExplorer(paper.replace(omega=1.25), seeds=4, periods=20, overlay=(), cached=view)
     assert ex.params == paper and "for 50 periods" in ex.ax.get_title()
     assert_array_equal(ex.section_points, section.points)

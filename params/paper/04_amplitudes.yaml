@@ -11,4 +11,4 @@ horizons: [100, 200, 500, 1000, 2000, 5000]
 step_grid: 150
 step_periods: 1000
 steps: [64, 128, 256]
-steps_per_period: 128
+steps_per_period: 64

@@ -11,4 +11,4 @@ horizons: [50, 100, 300]
 step_grid: 30
 step_periods: 100
 steps: [64, 128]
-steps_per_period: 128
+steps_per_period: 64

@@ -11,4 +11,5 @@ periods: 4000
 discover_samples: 10
 sweep_dampings: [0.002, 0.006]
 sweep_grid: 20
-steps_per_period: 128
+steps_per_period: 64
+step_grid: 20

@@ -43,7 +43,11 @@ from .orbits.shooting import (
 from .orbits.symmetric import symmetric_orbits
 
 CAPTURE_START = 0.05  # first capture radius tried (in the ellipse's own coordinates)
-CHECK_EVERY = 5  # periods between capture checks
+OUTER_START = 0.2  # first radius of the outer capture region tried
+OUTER_SAMPLES = 48  # points per circle of the outer region's check (four circles)
+CHECK_EVERY = 5  # periods between capture checks, for the first SETTLE_FAST periods
+SETTLE_FAST = 200  # then every 10 CHECK_EVERY: most starts are captured by then
+
 FIRST_ATTRACTOR = 3  # hook codes 3 .. mark attractors; pull-in and escape keep their Fate codes
 OUTCOMES = ("PULL_IN", "ESCAPED", "UNSETTLED")  # the labels after the attractors'
 
@@ -52,7 +56,10 @@ OUTCOMES = ("PULL_IN", "ESCAPED", "UNSETTLED")  # the labels after the attractor
 class Attractor:
     """A stable nT orbit with a capture ellipse around each of its points: ``centres`` (n, 2),
     ``inverse`` (n, 2, 2) maps z - centre to the ellipse's coordinates, ``radius`` r,
-    ``contraction`` the factor by which P^n shrinks the ellipse."""
+    ``contraction`` the factor by which P^n shrinks the ellipse. ``outer_radius`` R >= r is
+    the second stage: every sampled start of the ellipse of radius R (rings at R, 3R/4, R/2,
+    R/4) reaches the inner ellipse's core (radius r/2) within ``entry_periods`` periods, so a
+    trajectory is labelled as soon as it enters the outer ellipse."""
 
     name: str
     orbit: PeriodicOrbit
@@ -60,6 +67,8 @@ class Attractor:
     inverse: np.ndarray
     radius: float
     contraction: float
+    outer_radius: float
+    entry_periods: int
 
 
 def _adapted_basis(jac: np.ndarray) -> np.ndarray:
@@ -118,9 +127,63 @@ def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attracto
             if not ok:
                 break
         if ok:
-            return Attractor(name, orbit, centres, inverse, r, q)
+            R, entry = _outer_region(orbit, centres, bases, inverse, r)
+            return Attractor(name, orbit, centres, inverse, r, q, R, entry)
         r *= 0.5
     raise ValueError(f"{name}: no capture radius down to 1e-7 passes the contraction check")
+
+
+class _Left(Exception):
+    """A sample of the outer region pulled in or escaped: the region is too large."""
+
+
+def _outer_region(orbit: PeriodicOrbit, centres, bases, inverse, r: float) -> tuple[float, int]:
+    """The largest R (halving from OUTER_START, at least r) such that every sampled start of
+    the ellipses of radius R reaches the core (radius r/2) of one of the orbit's inner
+    ellipses, staying bounded, within twice the periods the linear contraction |mu| needs for
+    that (plus 100 n); and the periods that took. A sampled check, like the inner contraction
+    check: OUTER_SAMPLES points on each ring. Entry is checked every 100 n periods: a sample in
+    the core stays there (the inner ellipses map into themselves at radius r/2 too)."""
+    params, N, scheme, n = orbit.params, orbit.steps_per_period, orbit.scheme, orbit.period
+    mu = float(np.abs(orbit.multipliers).max())
+    angles = np.linspace(0.0, 2 * math.pi, OUTER_SAMPLES, endpoint=False)
+    unit = np.column_stack([np.cos(angles), np.sin(angles)])
+    R = OUTER_START
+    while R > r:
+        rings = np.concatenate([R * s * unit for s in (1.0, 0.75, 0.5, 0.25)])
+        starts = np.concatenate([c + rings @ b.T for c, b in zip(centres, bases, strict=True)])
+        entered = np.full(starts.shape[0], -1)
+        horizon = n * int(2 * math.log(2 * R / r) / -math.log(mu) + 100)
+
+        def core(state: EnsembleState, entered=entered) -> None:
+            if np.any((state.fate == Fate.PULL_IN) | (state.fate == Fate.ESCAPED)):
+                raise _Left
+            alive = np.flatnonzero((state.fate == 0) & (entered < 0))
+            z = np.column_stack([state.x[alive], state.v[alive]])
+            inside = np.zeros(alive.size, dtype=bool)
+            for c, inv in zip(centres, inverse, strict=True):
+                inside |= np.hypot(*((z - c) @ inv.T).T) <= 0.5 * r
+            entered[alive[inside]] = state.done
+            state.fate[alive[inside]] = FIRST_ATTRACTOR  # done with it
+
+        try:
+            res, _ = run_ensemble(
+                params,
+                starts[:, 0],
+                starts[:, 1],
+                horizon,
+                steps_per_period=N,
+                scheme=scheme,
+                chunk=100 * n,
+                hook=core,
+                progress=False,
+            )
+            if np.all(entered >= 0) and np.all(res.fate == FIRST_ATTRACTOR):
+                return R, int(entered.max())
+        except _Left:
+            pass
+        R *= 0.5
+    return r, 0
 
 
 @dataclass(frozen=True)
@@ -165,6 +228,12 @@ class BasinResult:
         return float(self.settle_period[captured].mean()) if captured.any() else math.nan
 
 
+def _check_schedule(done: int) -> int:
+    """Periods to the next capture check: a check moves only the settle period, never a label
+    (a start in a capture region goes to its attractor whenever it is seen there)."""
+    return CHECK_EVERY if done < SETTLE_FAST else 10 * CHECK_EVERY
+
+
 def _label(
     params, x0, v0, attractors, periods, N, scheme, early, progress, backend="cpu"
 ) -> BasinResult:
@@ -184,7 +253,7 @@ def _label(
             inside = np.zeros(alive.size, dtype=bool)
             for c, inv in zip(a.centres, a.inverse, strict=True):
                 w = (z - c) @ inv.T
-                inside |= np.hypot(w[:, 0], w[:, 1]) <= a.radius
+                inside |= np.hypot(w[:, 0], w[:, 1]) <= a.outer_radius
             hit = alive[inside]
             fate[hit] = FIRST_ATTRACTOR + j
             settle[hit] = state.done
@@ -198,7 +267,7 @@ def _label(
         steps_per_period=N,
         scheme=scheme,
         progress=progress,
-        chunk=CHECK_EVERY if early else periods,
+        chunk=_check_schedule if early else periods,
         hook=capture if early else None,
         desc="basins",
         backend=backend,

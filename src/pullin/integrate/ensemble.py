@@ -137,7 +137,7 @@ def run_ensemble(
     escape_x: float | None = None,
     progress: bool | None = None,
     record: bool = False,
-    chunk: int | None = None,
+    chunk: int | Callable[[int], int] | None = None,
     hook: ChunkHook | None = None,
     desc: str = "scan",
     backend: str = "cpu",
@@ -162,8 +162,8 @@ def run_ensemble(
         As for ``scan``.
     record : bool
         Return every section state.
-    chunk : int, optional
-        Periods per kernel call (default: timed).
+    chunk : int or callable, optional
+        Periods per kernel call, or a schedule ``chunk(done) -> periods`` (default: timed).
     hook : ChunkHook, optional
         Called with the ``EnsembleState`` before the first chunk and after each.
     desc : str
@@ -200,7 +200,8 @@ def run_ensemble(
     state = EnsembleState(0, x, v, fate)
     done = lane_periods = 0
     # the first chunk from the work (about 10 ms), the next ones from the measured rate
-    k = chunk or max(1, int(FIRST_CHUNK_STEPS // (n * N)))
+    schedule = chunk if callable(chunk) else None
+    k = (schedule(0) if schedule else chunk) or max(1, int(FIRST_CHUNK_STEPS // (n * N)))
     if hook is not None:
         hook(state)
     with tqdm(total=periods, unit="period", disable=not show, desc=desc, leave=False) as bar:
@@ -231,7 +232,9 @@ def run_ensemble(
             lane_periods += active.size * k
             done += k
             bar.update(k)
-            if chunk is None:  # aim the next call at CALL_SECONDS, growing at most 4x
+            if schedule is not None:
+                k = max(1, int(schedule(done)))
+            elif chunk is None:  # aim the next call at CALL_SECONDS, growing at most 4x
                 k = int(max(1, min(4 * k, k * CALL_SECONDS / max(elapsed, 1e-6))))
             state.done = done
             if hook is not None:

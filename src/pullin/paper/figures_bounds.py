@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 from ..bounds import a_alpha, pull_in_sufficient_lambda, sknw19_lambda_squared
 from ..fates import Fate
-from .plotting import FATE_COLORS
+from .plotting import CURVE_COLORS, FATE_COLORS, STABILITY_COLORS
 
 if TYPE_CHECKING:
     from ..graphene import AAlphaCheck, LemmaCheck, OperationalDiagram, SKNW19Check
@@ -26,8 +26,10 @@ def theorem21_verdicts(
 ) -> plt.Figure:
     """Per restoring force (a column): the verdict of each voltage as a band, the proof's
     interval [x_l, x_u], the x-range of every T-periodic orbit found (blue elliptic, red
-    hyperbolic) and, below, the pull-in fraction of the grid."""
-    fig, axes = plt.subplots(2, 3, figsize=(10, 5.6), sharex=True, height_ratios=[2, 1])
+    hyperbolic) and, below, the pull-in fraction of the grid; the legend below the panels."""
+    fig, axes = plt.subplots(
+        2, 3, figsize=(10, 6.0), sharex=True, height_ratios=[2, 1], layout="constrained"
+    )
     p0 = next(iter(checks.values()))[0].params
     step = lams[1] - lams[0]
     for col, (name, sub) in enumerate(checks.items()):
@@ -44,10 +46,11 @@ def theorem21_verdicts(
                     [o.min_x, o.max_x],
                     "-",
                     lw=3,
-                    color="#2a6f97" if o.kind == "ELLIPTIC" else "#c0392b",
+                    color=STABILITY_COLORS[o.kind == "ELLIPTIC"],
                     solid_capstyle="butt",
                 )
-        ax.set_ylim(-0.6, 1.0)
+        lowest = min([o.min_x for r in sub for o in r.orbits] + [np.nanmin([r.x_lower for r in sub])])
+        ax.set_ylim(min(-0.05, lowest - 0.05), 1.02)
         ax.set_title(f"{name}: h = " + titles[name])
         axp.plot(
             lams, [r.pull_in_fraction for r in sub], "o-", ms=3, color=FATE_COLORS[Fate.PULL_IN]
@@ -57,13 +60,13 @@ def theorem21_verdicts(
     axes[0, 0].set_ylabel("x of T-periodic orbits\n(blue elliptic, red hyperbolic)")
     axes[1, 0].set_ylabel(f"pull-in fraction\n({grid}$^2$ ICs, {periods} T)")
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in VERDICT_COLORS.values()]
-    axes[0, 2].legend(
+    fig.legend(
         handles + axes[0, 0].get_legend_handles_labels()[0],
         [f"Theorem 2.1: {k.lower()}" for k in VERDICT_COLORS] + ["$x_l$", "$x_u$"],
-        loc="upper right",
+        loc="outside lower center",
+        ncols=5,
         fontsize=7,
     )
-    fig.tight_layout()
     return fig
 
 
@@ -108,7 +111,7 @@ def pull_in_lemma(check: PullInLemmaCheck) -> plt.Figure:
         check.delta,
         check.lam_pull_in_small_c,
         "s--",
-        color="#937860",
+        color=CURVE_COLORS["small_c"],
         ms=4,
         label=f"simulated, c = {check.c_small:g}",
     )
@@ -116,7 +119,7 @@ def pull_in_lemma(check: PullInLemmaCheck) -> plt.Figure:
         dd,
         math.sqrt(a_alpha(alpha)) / (1 + dd),
         "-",
-        color=FATE_COLORS[Fate.BOUNDED],
+        color=CURVE_COLORS["existence"],
         label=r"Theorem 3.1: $\sqrt{A_\alpha}/(1+\delta)$",
     )
     ax.set_yscale("log")
@@ -155,7 +158,9 @@ def a_alpha_figure(check: AAlphaCheck) -> plt.Figure:
 def sknw19_figure(check: SKNW19Check) -> plt.Figure:
     """Static (A_alpha) and dynamic (SKNW19) pull-in thresholds, with the bisection points."""
     fig, ax = plt.subplots(figsize=(5, 3.3))
-    ax.plot(check.alpha, check.static, "-", color=FATE_COLORS[Fate.BOUNDED], label=r"static: $A_\alpha$")
+    ax.plot(
+        check.alpha, check.static, "-", color=CURVE_COLORS["existence"], label=r"static: $A_\alpha$"
+    )
     ax.plot(check.alpha, check.sknw19, "k-", label=r"dynamic: SKNW19 $\lambda^2$")
     ax.plot(
         check.alpha,
@@ -218,7 +223,9 @@ def operational_diagrams(panels: dict[str, tuple[OperationalDiagram, str, str]])
     ``panels`` maps a name to (diagram, 'alpha' or 'delta' on the x axis, title)."""
     from matplotlib.colors import ListedColormap
 
-    fig, axes = plt.subplots(1, len(panels), figsize=(12, 3.8), sharey=True)
+    from matplotlib.patches import Patch
+
+    fig, axes = plt.subplots(1, len(panels), figsize=(12, 4.4), sharey=True, layout="constrained")
     cmap = ListedColormap(
         [FATE_COLORS[Fate.BOUNDED], FATE_COLORS[Fate.PULL_IN], FATE_COLORS[Fate.ESCAPED]]
     )
@@ -236,14 +243,20 @@ def operational_diagrams(panels: dict[str, tuple[OperationalDiagram, str, str]])
             rasterized=True,
         )
         ax.plot(
-            xs, d.existence, "-", color="#1f3b73", lw=1.5, label=r"Thm 3.1: $\sqrt{A_\alpha}/(1+\delta)$"
+            xs,
+            d.existence,
+            "-",
+            color=CURVE_COLORS["existence"],
+            lw=1.5,
+            label=r"Thm 3.1: $\sqrt{A_\alpha}/(1+\delta)$",
         )
         if axis != "delta":
             if np.all(d.points[:, 1] == 0):
-                ax.plot(xs, d.sknw19, "k--", lw=1.2, label="SKNW19")
+                ax.plot(xs, d.sknw19, "k--", lw=1.2, label=r"SKNW19 ($\delta$ = 0)")
         else:
             alpha = d.points[0, 0]
-            ax.plot([0.0], [math.sqrt(sknw19_lambda_squared(alpha))], "k*", ms=8, label="SKNW19")
+            lam = math.sqrt(sknw19_lambda_squared(alpha))
+            ax.plot([0.0], [lam], "k*", ms=8, label=r"SKNW19 at $\delta$ = 0")
         ax.plot(
             xs,
             np.minimum(d.lemma, 10),
@@ -263,7 +276,7 @@ def operational_diagrams(panels: dict[str, tuple[OperationalDiagram, str, str]])
             xs,
             d.pull_in_small_c,
             ":",
-            color="#8b3a0e",
+            color=CURVE_COLORS["small_c"],
             lw=1.5,
             label=f"simulated, c = {d.c_small:g}",
         )
@@ -272,6 +285,11 @@ def operational_diagrams(panels: dict[str, tuple[OperationalDiagram, str, str]])
         ax.set_xlabel(r"$\delta$" if axis == "delta" else r"$\alpha$")
         ax.set_title(title + rf", $\omega$ = {d.omega:g}, from rest")
     axes[0].set_ylabel(r"$\lambda$")
-    axes[-1].legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
+    handles = {}
+    for ax in axes:
+        for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(label, h)
+    for fate, text in ((Fate.BOUNDED, "bounded from rest"), (Fate.PULL_IN, "pulls in from rest")):
+        handles[text] = Patch(fc=FATE_COLORS[fate], alpha=0.35, label=text)
+    fig.legend(list(handles.values()), list(handles), loc="outside lower center", ncols=4, fontsize=7)
     return fig

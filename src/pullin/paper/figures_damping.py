@@ -7,6 +7,9 @@ import math
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.lines import Line2D
+
+from .plotting import STABILITY_COLORS
 
 from typing import TYPE_CHECKING
 
@@ -24,8 +27,9 @@ def damping_bifurcation(rows: dict[tuple[float, int], DampingThreshold], paper: 
         branch = row.branch
         stable, x = branch.stable, branch.points[:, 0]
         ax.plot(branch.values, x, "-", color="0.6", lw=0.8)
-        ax.plot(branch.values[stable], x[stable], "o", ms=2.5, color="#2a6f97", label="stable")
-        ax.plot(branch.values[~stable], x[~stable], "x", ms=3, color="#c0392b", label="unstable")
+        stable_c, unstable_c = STABILITY_COLORS[True], STABILITY_COLORS[False]
+        ax.plot(branch.values[stable], x[stable], "o", ms=2.5, color=stable_c, label="stable")
+        ax.plot(branch.values[~stable], x[~stable], "x", ms=3, color=unstable_c, label="unstable")
         for fold in branch.folds:
             ax.plot(fold.value, fold.point[0], "ko", ms=4)
         ax.axvline(paper[omega, n], color="k", ls=":", lw=0.8, label="paper c*")
@@ -92,13 +96,17 @@ def damping_fold_curves(
     ax.legend(fontsize=7)
     stable = branch3.stable
     ax2.plot(
-        branch3.values[stable], branch3.points[stable, 0], "-", color="#2a6f97", label="3T elliptic"
+        branch3.values[stable],
+        branch3.points[stable, 0],
+        "-",
+        color=STABILITY_COLORS[True],
+        label="3T elliptic",
     )
     ax2.plot(
         branch3.values[~stable],
         branch3.points[~stable, 0],
         "--",
-        color="#c0392b",
+        color=STABILITY_COLORS[False],
         label="3T hyperbolic",
     )
     ax2.plot([end3.value], [end3.point[0]], "ko", ms=4, label="meets the T orbit (1:3)")
@@ -111,9 +119,9 @@ def damping_fold_curves(
 
 def integrity_erosion(profile: ErosionProfile, omegas, f_exist: float) -> plt.Figure:
     """GIM, IF and LIM against f for each omega, for the bounded set at c = 0 and the T and 3T
-    basins at c > 0, with Theorem 3.1's existence bound."""
+    basins at c > 0, with Theorem 3.1's existence bound; the legend below the panels."""
     table = profile.columns
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.5), sharey=True)
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.0), sharey=True, layout="constrained")
     keys = [
         ("bounded", "c = 0: bounded set"),
         ("T", f"c = {profile.basin_c:g}: T basin"),
@@ -123,20 +131,24 @@ def integrity_erosion(profile: ErosionProfile, omegas, f_exist: float) -> plt.Fi
         for i, omega in enumerate(omegas):
             sel = table["omega"] == omega
             for m, style in (("gim", "-"), ("if", "--"), ("lim", ":")):
-                ax.plot(
-                    table["f"][sel],
-                    table[f"{m}_{key}"][sel],
-                    style,
-                    color=f"C{i}",
-                    label=f"{m.upper()}, $\\omega$ = {omega}" if key == "bounded" else None,
-                )
+                ax.plot(table["f"][sel], table[f"{m}_{key}"][sel], style, color=f"C{i}")
         ax.axvline(f_exist, color="k", lw=0.8)
-        ax.text(f_exist, 1.02, " Thm 3.1", fontsize=7)
+        ax.annotate(
+            "Thm 3.1",
+            (f_exist, 1),
+            xycoords=("data", "axes fraction"),
+            xytext=(-2, -2),
+            textcoords="offset points",
+            ha="right",
+            va="top",
+            fontsize=7,
+        )
         ax.set_title(title)
         ax.set_xlabel("forcing amplitude f")
     axes[0].set_ylabel("GIM (fraction of the grid); IF, LIM (radius)")
-    axes[0].legend(fontsize=6, ncol=1)
-    fig.tight_layout()
+    handles = [Line2D([], [], color=f"C{i}", label=f"$\\omega$ = {w}") for i, w in enumerate(omegas)]
+    handles += [Line2D([], [], color="k", ls=s, label=m) for m, s in (("GIM", "-"), ("IF", "--"), ("LIM", ":"))]
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=7)
     return fig
 
 

@@ -4,13 +4,15 @@ compute them."""
 
 from __future__ import annotations
 
+import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import ListedColormap
 
 from typing import TYPE_CHECKING
 
-from .plotting import BASIN_COLORS, basin_colors
+from ..fates import Fate
+from .plotting import BASIN_COLORS, FATE_COLORS, basin_colors
 
 if TYPE_CHECKING:
     from ..basins import BasinResult
@@ -124,11 +126,12 @@ def pss_3T_drift(background: SectionPoints, drift: dict, end) -> plt.Figure:
 def amplitude_map(
     xs, vs, fate, amplitude, centre: PeriodicOrbit, three: list[PeriodicOrbit], title: str
 ) -> plt.Figure:
-    """Fig. 3: max |x| of every bounded start (white: pull-in or escape), the T point and the
-    3T chain."""
-    shown = np.where(fate == 0, amplitude, np.nan)
+    """Fig. 3: max |x| of every bounded start (pull-in in its fate colour, as in every figure;
+    the paper leaves it white), the T point and the 3T chain."""
+    shown = np.where(fate == Fate.BOUNDED, amplitude, np.nan)
     fig, ax = plt.subplots(figsize=(6.2, 5))
-    mesh = ax.pcolormesh(xs, vs, shown, cmap="viridis", shading="nearest", rasterized=True)
+    cmap = mpl.colormaps["viridis"].with_extremes(bad=FATE_COLORS[Fate.PULL_IN])
+    mesh = ax.pcolormesh(xs, vs, shown, cmap=cmap, shading="nearest", rasterized=True)
     fig.colorbar(mesh, ax=ax, label=r"amplitude $\max_t |x(t)|$")
     ax.plot(*centre.points[0], "P", ms=9, color="w", mec="k", label="T-periodic point")
     for o in three:
@@ -137,7 +140,7 @@ def amplitude_map(
             o.points[:, 1],
             "o" if o.stable else "x",
             ms=5,
-            color="r",
+            color=BASIN_COLORS["3T"],
             mfc="none",
             mew=1.2,
             label=f"3T {'elliptic' if o.stable else 'hyperbolic'}",
@@ -173,11 +176,12 @@ def amplitude_convergence(table: dict, grid: int, N: int, step_grid: int, step_p
 
 def basins_fig7(xs, vs, result: BasinResult, title: str) -> plt.Figure:
     """Fig. 7: the label of every start (T blue, 3T red, other attractors in their colours,
-    pull-in white, unsettled black) with the attractors' points marked."""
+    pull-in in its fate colour, unsettled black) with the attractors' points marked; the
+    legend beside the map, which has no free corner."""
     names = list(result.names)
     fractions = result.fractions()
     colors = basin_colors(names)
-    fig, ax = plt.subplots(figsize=(6.2, 5.4))
+    fig, ax = plt.subplots(figsize=(7.6, 5.4), layout="constrained")
     ax.pcolormesh(
         xs,
         vs,
@@ -191,11 +195,11 @@ def basins_fig7(xs, vs, result: BasinResult, title: str) -> plt.Figure:
     for name, marker in zip(result.centre_names, result.centres, strict=True):
         ax.plot(*marker, "o", ms=5, mfc="none", mec="k" if name in ("T", "3T") else "w", mew=1.3)
     handles = [plt.Rectangle((0, 0), 1, 1, fc=col, ec="k", lw=0.5) for col in colors]
-    ax.legend(handles, [f"{n} ({fractions[n]:.3f})" for n in names], fontsize=7, loc="lower left")
+    labels = [f"{n} ({fractions[n]:.3f})" for n in names]
+    ax.legend(handles, labels, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1), borderaxespad=0)
     ax.set_xlabel("x(0)")
     ax.set_ylabel("x'(0)")
     ax.set_title(title, fontsize=8)
-    fig.tight_layout()
     return fig
 
 
@@ -205,9 +209,19 @@ def basins_vs_damping(table: dict, grid: int, fold: float) -> plt.Figure:
     c = table["c"]
     ax.semilogx(c, table["T"], "o-", color=BASIN_COLORS["T"], label="T basin")
     ax.semilogx(c, table["3T"], "s-", color=BASIN_COLORS["3T"], label="3T basin")
-    ax.semilogx(c, table["PULL_IN"], "^-", color="#dd8452", label="pull-in")
+    ax.semilogx(c, table["PULL_IN"], "^-", color=FATE_COLORS[Fate.PULL_IN], label="pull-in")
     ax.axvline(fold, color="k", ls=":", lw=0.8)
-    ax.text(round(fold, 4), 0.5, " 3T fold", fontsize=7)
+    ax.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
+    ax.annotate(
+        "3T fold",
+        (fold, 0.5),
+        xycoords=("data", "axes fraction"),
+        xytext=(-3, 0),
+        textcoords="offset points",
+        ha="right",
+        rotation=90,
+        fontsize=7,
+    )
     ax.set_xlabel("c")
     ax.set_ylabel(f"fraction of the {grid}$^2$ grid")
     ax.legend(fontsize=7)

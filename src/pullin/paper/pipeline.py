@@ -173,9 +173,14 @@ def prepare(
 
 
 def _normalise(path: Path) -> None:
-    """Upgrade a prepared notebook to what JupyterLab writes (nbformat 4.5 with cell ids), so
-    that opening it does not mark it modified."""
+    """Write a prepared notebook as JupyterLab would save it right after opening it, so that
+    opening it does not mark it modified: nbformat 4.5 with cell ids, no papermill metadata,
+    and the ``language_info`` of its kernel (JupyterLab adds it from the kernel's first reply
+    when it is missing, which marks the notebook modified)."""
+    import subprocess
+
     import nbformat
+    from jupyter_client.kernelspec import NoSuchKernel, get_kernel_spec
 
     nb = nbformat.read(path, as_version=4)
     nbformat.validator.normalize(nb)
@@ -184,6 +189,27 @@ def _normalise(path: Path) -> None:
         cell.setdefault("id", f"cell-{k}")
         cell.metadata.pop("papermill", None)
     nb.metadata.pop("papermill", None)
+    try:
+        python = get_kernel_spec(nb.metadata.get("kernelspec", {}).get("name", KERNEL)).argv[0]
+    except (NoSuchKernel, IndexError):
+        python = None
+    info = None
+    if python and os.path.realpath(python) == os.path.realpath(sys.executable):
+        from ipykernel.ipkernel import IPythonKernel
+
+        info = json.loads(json.dumps(IPythonKernel.language_info))
+    elif python:  # the kernel runs another interpreter: ask it
+        ask = "import json; from ipykernel.ipkernel import IPythonKernel as K; "
+        ask += "print(json.dumps(K.language_info))"
+        try:
+            done = subprocess.run(
+                [python, "-c", ask], capture_output=True, text=True, timeout=60, check=True
+            )
+            info = json.loads(done.stdout)
+        except (OSError, subprocess.SubprocessError, ValueError):
+            info = None
+    if info:
+        nb.metadata["language_info"] = nbformat.from_dict(info)
     nbformat.write(nb, path)
 
 

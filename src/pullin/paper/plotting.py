@@ -12,18 +12,23 @@ import matplotlib.pyplot as plt
 
 from ..fates import Fate
 
-# one colour per fate, shared by every fate map (pull-in and escape are told apart)
+# one colour per fate in every figure (pull-in and escape are told apart): fate maps, the
+# amplitude map's unsafe starts, the basin maps' PULL_IN and ESCAPED, the explorers
 FATE_COLORS = {Fate.BOUNDED: "#4c72b0", Fate.PULL_IN: "#dd8452", Fate.ESCAPED: "#8c8c8c"}
 
 # basin maps: the central T orbit blue, the 3T orbit red, other attractors in EXTRA_COLORS
 BASIN_COLORS = {
     "T": "#1f5fbf",
     "3T": "#d62728",
-    "PULL_IN": "#ffffff",
-    "ESCAPED": "#bbbbbb",
+    "PULL_IN": FATE_COLORS[Fate.PULL_IN],
+    "ESCAPED": FATE_COLORS[Fate.ESCAPED],
     "UNSETTLED": "#000000",
 }
-EXTRA_COLORS = ("#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
+EXTRA_COLORS = ("#2ca02c", "#9467bd", "#17becf", "#8c564b")
+# stable (elliptic, focus, node) and unstable (hyperbolic, saddle) orbits and branches
+STABILITY_COLORS = {True: "#2a6f97", False: "#c0392b"}
+# the analytic curves of sections 2-3, the same in every figure
+CURVE_COLORS = {"existence": "#1f3b73", "lemma": "k", "sknw19": "k", "small_c": "#8b3a0e"}
 
 
 def basin_colors(names) -> list[str]:

@@ -10,23 +10,37 @@ redraw at the default sizes costs well under a second (``make bench`` prints it)
 ``[lab]`` extra.
 
 - ``SectionExplorer``: the Poincare section; a click launches an orbit, T and nT orbits overlay.
-- ``MapExplorer``: amplitude or basin map at low resolution; a zoom box recomputes a sub-region.
+- ``MapExplorer``: amplitude or basin map at low resolution; a zoom box recomputes a sub-region,
+  a click launches a trajectory and names the label it gets.
 - ``BoundsExplorer``: which theorem or lemma of sections 2-3 applies, and the simulated outcome.
+
+The damping c has a log-scale slider down to 1e-7 with a "c = 0" toggle (``DampingControl``).
+An explorer given a ``CachedView`` (``pullin.paper.lab`` looks them up) starts from the
+paper-scale result ``make figures`` left in the disk cache, and says whether it found one.
 """
 
 from .._extras import require
 
 require("lab", "ipywidgets", "ipympl", "matplotlib")
 
-from .analytic import BoundsExplorer
-from .base import DEBOUNCE_SECONDS, MODEL_RANGES, Debouncer, Explorer
-from .maps import MapExplorer
-from .section import SectionExplorer
+from .analytic import BoundsExplorer  # noqa: E402 (after the check of the [lab] extra)
+from .base import (  # noqa: E402
+    DEBOUNCE_SECONDS,
+    MODEL_RANGES,
+    CachedView,
+    DampingControl,
+    Debouncer,
+    Explorer,
+)
+from .maps import MapExplorer  # noqa: E402
+from .section import SectionExplorer  # noqa: E402
 
 __all__ = [
     "DEBOUNCE_SECONDS",
     "MODEL_RANGES",
     "BoundsExplorer",
+    "CachedView",
+    "DampingControl",
     "Debouncer",
     "Explorer",
     "MapExplorer",

@@ -1,7 +1,6 @@
 """The frame every explorer shares: a debounced redraw cycle, sliders, an ipympl canvas in
 the project's style and a status line (``Explorer``), and a small bounded cache."""
 
-
 from __future__ import annotations
 
 import asyncio
@@ -55,9 +54,10 @@ class CachedView:
     or None when it is not cached; ``what`` says what it is ("paper-scale map (500^2, 5000
     periods)"). ``params``, ``periods``, ``x_range``, ``v_range`` and ``grid`` (points per axis
     of a map, starts of a section) are the inputs it was computed from. An explorer given a
-    view with a result starts at those inputs and shows it, until a control changes; given
-    one without, it starts at its own parameters and says that the paper-scale view is not
-    cached."""
+    view with a result starts at its model parameters and region and shows it until a control
+    changes; then it computes at its own sizes (resolution or seeds, periods), which its other
+    sliders show from the start. Given a view without a result, it starts at its own
+    parameters and says that the paper-scale view is not cached."""
 
     what: str
     params: Params

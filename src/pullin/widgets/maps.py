@@ -68,6 +68,8 @@ class MapExplorer(Explorer):
         self.full = (tuple(map(float, x_range)), tuple(map(float, v_range)))
         self.region = self.full
         self.zoom_resolution, self.N = int(zoom_resolution), int(steps_per_period)
+        if cached is not None and cached.cached:  # the discretisation of the cached map
+            self.N = int(getattr(cached.result, "steps_per_period", self.N))
         self.cached = cached
         self.launched: tuple[float, float] | None = None
         self.launch_report = ""
@@ -118,6 +120,10 @@ class MapExplorer(Explorer):
             props={"edgecolor": "#d62728", "fill": False, "linewidth": 1.2},
         )
         self._press: tuple[float, float] | None = None
+        self._shown: tuple | None = None  # the limits the last redraw set, and their region
+        self._shown_region: tuple | None = None
+        if self.canvas.toolbar is not None:
+            self.canvas.toolbar.home = lambda *_: self.home()
         self.canvas.mpl_connect("button_press_event", self._on_press)
         self.canvas.mpl_connect("button_release_event", self._on_release)
         self.refresh()
@@ -174,6 +180,27 @@ class MapExplorer(Explorer):
         vs = sorted((press.ydata, release.ydata))
         if xs[1] - xs[0] > 0 and vs[1] - vs[0] > 0:
             self.zoom(xs, vs)
+
+    def _view(self, region) -> None:
+        """Show ``region`` (what the map covers), unless the user zoomed or panned into the
+        same map with ipympl's toolbar: a redraw of the same region keeps that view."""
+        now = (*self.ax.get_xlim(), *self.ax.get_ylim())
+        moved = self._shown is not None and not np.allclose(now, self._shown, rtol=1e-9)
+        view = (*region[0], *region[1])
+        if moved and self._shown_region == region:
+            return
+        self.ax.set_xlim(*region[0])
+        self.ax.set_ylim(*region[1])
+        self._shown, self._shown_region = view, region
+
+    def home(self) -> None:
+        """The toolbar's home button: the whole map drawn (not the full region: "full view")."""
+        if self._shown is not None:
+            self.ax.set_xlim(*self._shown[:2])
+            self.ax.set_ylim(*self._shown[2:])
+        if self.canvas.toolbar is not None:
+            self.canvas.toolbar.update()
+        self.canvas.draw_idle()
 
     def _navigating(self) -> bool:
         return bool(str(getattr(self.canvas.toolbar, "mode", "")))
@@ -282,7 +309,9 @@ class MapExplorer(Explorer):
                     params, X, V, periods, steps_per_period=self.N, progress=False
                 )
             else:
-                self._map_cache[key] = self.mapper(params).basins_of_attraction(X, V, progress=False)
+                self._map_cache[key] = self.mapper(params).basins_of_attraction(
+                    X, V, progress=False
+                )
         return self._map_cache[key]
 
     def _launch(self, params: Params, periods: int, quantity: str) -> str:
@@ -347,8 +376,7 @@ class MapExplorer(Explorer):
         n = data.shape[0]
         self.image.set_data(data)
         self.image.set_extent((xl, xh, vl, vh))
-        self.ax.set_xlim(xl, xh)
-        self.ax.set_ylim(vl, vh)
+        self._view(((xl, xh), (vl, vh)))
         self.launch_report = self._launch(params, periods, quantity)
         zoomed = " (zoomed)" if self.region != self.full else ""
         self.ax.set_title(

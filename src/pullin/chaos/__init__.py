@@ -1,0 +1,60 @@
+"""Beyond the paper: regular, chaotic or pull-in (issue 16).
+
+At c = 0 the question of Fig. 3, "which starts stay bounded", has no finite-horizon answer: the
+bounded fraction of the grid falls from 0.784 at 100 periods to 0.724 at 5000 and still drifts
+as the chaotic layer leaks. Which starts lie on invariant circles (REGULAR: bounded forever,
+up to a small false-label rate) does: it bounds the forever-bounded fraction from below, the
+finite-horizon bounded fraction from above.
+
+``birkhoff``   weighted Birkhoff averages and digits (``weighted_birkhoff_digits``), the
+               checkpoint ladder, MEGNO from growth factors, the resonance test
+``classify``   ``classify`` -> ``ChaosResult``: labels ``Chaos`` (REGULAR, CHAOTIC, PULL_IN,
+               ESCAPED, UNDECIDED) at every checkpoint, digits, MEGNO, FTLE, rotation number
+``early``      ``scan_until_regular``: ``scan`` that stops starts once regular (``RegularStops``),
+               ``compare_early_termination`` (wall-time ratio, worst amplitude difference)
+``standard``   the Chirikov standard map with its tangent, for validation
+``kernels``    the numba kernels (the tile style of ``pullin.integrate.kernels``)
+
+The thresholds come from a calibration at section 4's parameters (omega = 1.3; see the
+comments at ``classify.DIGITS_REGULAR`` and in ``early``); re-validate them elsewhere.
+"""
+
+from .birkhoff import WBDigits, ladder, megno_from_growth, resonance_q, weighted_birkhoff_digits
+from .classify import (
+    DIGITS_REGULAR,
+    MEGNO_CHAOTIC,
+    MEGNO_REGULAR,
+    Chaos,
+    ChaosResult,
+    classify,
+)
+from .early import (
+    EarlyTerminationCheck,
+    RegularStops,
+    compare_early_termination,
+    scan_until_regular,
+)
+from .standard import GOLDEN, GREENE_K, StandardIndicators, circle_start, standard_indicators
+
+__all__ = [
+    "DIGITS_REGULAR",
+    "GOLDEN",
+    "GREENE_K",
+    "MEGNO_CHAOTIC",
+    "MEGNO_REGULAR",
+    "Chaos",
+    "ChaosResult",
+    "EarlyTerminationCheck",
+    "RegularStops",
+    "StandardIndicators",
+    "WBDigits",
+    "circle_start",
+    "classify",
+    "compare_early_termination",
+    "ladder",
+    "megno_from_growth",
+    "resonance_q",
+    "scan_until_regular",
+    "standard_indicators",
+    "weighted_birkhoff_digits",
+]

@@ -1,0 +1,279 @@
+"""REGULAR, CHAOTIC or pull-in: ``classify`` labels every start of the conservative map
+(c = 0) at each checkpoint of a ladder of horizons, from weighted Birkhoff digits and MEGNO.
+
+The indicators, one pass per start (``kernels.classify_kernel``; the trajectory is ``scan``'s
+bit for bit, so fate, exit period and amplitude are scan's too):
+
+* digits (``birkhoff``) of two observables: x(kT), and the rotation increment about the central
+  T point z*, whose WB average is the rotation number;
+* MEGNO <Y> and the finite-time Lyapunov exponent of one deviation vector u0 = (1, 0.3)/|.|,
+  propagated by the tangent map of the same splitting and renormalised every period. One vector
+  suffices in two dimensions: the map preserves area, so for two deviation vectors the wedge
+  u1 ^ u2 stays 1 and GALI_2 = |u1^ ^ u2^| = 1/(|u1| |u2|) carries no information beyond their
+  growth; it is worse in practice, reading exactly 0 once two vectors of a chaotic orbit align
+  in double precision (REPORT.md section 2, after ~100 iterates of the standard map at k = 1.5).
+  MEGNO tends to 2 on invariant circles, to 0 near elliptic orbits and grows like lambda n / 2 on
+  chaotic ones (Cincotta, Giordano and Simo, Physica D 182 (2003) 151).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from ..fates import Fate, FateRule
+from ..integrate.ensemble import ScanResult
+from ..integrate.kernels import TILE
+from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
+from ..model import Params
+from ._common import drive, exit_periods, prepare, require_conservative, work
+from .birkhoff import check_horizons, ladder, weight_tables
+from .kernels import classify_kernel
+
+# The criteria, calibrated in /tmp/chaos_study (REPORT.md sections 4-5) at section 4's
+# parameters (omega = 1.3, c = 0) on 50 x 50 and 40 x 40 grids, validated on 100 x 100:
+# * REGULAR: min(dig_x, dig_rot) > DIGITS_REGULAR and MEGNO < MEGNO_REGULAR at this checkpoint
+#   and the previous one. Sticky orbits that leak reach 5.2-5.6 digits at 2x250-2x1000 (the p95
+#   of the leakers), hence 6; MEGNO alone let 17 sticky orbits of 1815 through at 2x250 and
+#   digits alone 1-2 at 2x1400-2x2000, the two together none (0 of 2520 REGULAR starts of the
+#   two grids pull in within 10^5 periods); near elliptic orbits MEGNO sits far below 2 (down
+#   to 0.01), so the MEGNO test is an upper bound, not a band around 2. Single orbits' digits
+#   fluctuate by +-1 between checkpoints: persistence over two checkpoints is the cure.
+# * CHAOTIC: MEGNO > MEGNO_CHAOTIC. The regular reference orbits never exceed 4.34.
+# * UNDECIDED: neither (5 % of a 100 x 100 grid at 4000 periods, most of it sticky).
+DIGITS_REGULAR = 6.0
+MEGNO_REGULAR = 2.5
+MEGNO_CHAOTIC = 5.0
+DEVIATION = (1.0, 0.3)  # the deviation vector at t = 0 (normalised)
+
+
+class Chaos(IntEnum):
+    """The label of a start at a horizon N. REGULAR: on (or indistinguishable at N from) an
+    invariant circle or island torus; CHAOTIC: MEGNO says chaotic; UNDECIDED: neither criterion
+    holds at N (sticky orbits, slowly converging tori); PULL_IN / ESCAPED: the proved fates,
+    decided by N."""
+
+    UNDECIDED = 0
+    REGULAR = 1
+    CHAOTIC = 2
+    PULL_IN = 3
+    ESCAPED = 4
+
+
+@dataclass(frozen=True)
+class ChaosResult:
+    """The labels and indicators of every start (arrays shaped like x0) at the final horizon
+    (``label``, ``digits``, ``megno``, ``ftle``, ``rotation``) and at each checkpoint of
+    ``horizons`` (the ``checkpoint_*`` arrays, shape x0.shape + (H,); NaN once the start has
+    pulled in or escaped). ``fate``, ``exit_period``, ``amplitude``, ``x``, ``v`` are ``scan``'s
+    over ``periods``; ``center`` is z*, the rotation's centre. FTLE per period T."""
+
+    params: Params
+    periods: int
+    steps_per_period: int
+    scheme: str
+    rule: FateRule
+    center: np.ndarray
+    horizons: np.ndarray
+    fate: np.ndarray
+    exit_period: np.ndarray
+    amplitude: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    checkpoint_labels: np.ndarray
+    checkpoint_dig_x: np.ndarray
+    checkpoint_dig_rot: np.ndarray
+    checkpoint_rotation: np.ndarray
+    checkpoint_megno: np.ndarray
+    checkpoint_ftle: np.ndarray
+
+    def index(self, horizon: int | None = None) -> int:
+        """The checkpoint of ``horizon`` (default: the last)."""
+        if horizon is None:
+            return self.horizons.size - 1
+        hit = np.flatnonzero(self.horizons == horizon)
+        if hit.size == 0:
+            raise ValueError(f"horizon = {horizon} is not a checkpoint: {self.horizons.tolist()}")
+        return int(hit[0])
+
+    def label_at(self, horizon: int | None = None) -> np.ndarray:
+        return self.checkpoint_labels[..., self.index(horizon)]
+
+    @property
+    def label(self) -> np.ndarray:
+        """``Chaos`` codes (int8) at the final horizon."""
+        return self.label_at()
+
+    @property
+    def digits(self) -> np.ndarray:
+        """min(dig_x, dig_rot) at the final horizon."""
+        return np.minimum(self.checkpoint_dig_x[..., -1], self.checkpoint_dig_rot[..., -1])
+
+    @property
+    def megno(self) -> np.ndarray:
+        return self.checkpoint_megno[..., -1]
+
+    @property
+    def ftle(self) -> np.ndarray:
+        return self.checkpoint_ftle[..., -1]
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """The rotation number about z* (turns per period) at the final horizon."""
+        return self.checkpoint_rotation[..., -1]
+
+    def counts(self, horizon: int | None = None) -> dict[str, int]:
+        """How many starts carry each label at ``horizon`` (default: the last)."""
+        lab = self.label_at(horizon)
+        return {c.name: int(np.sum(lab == c)) for c in Chaos}
+
+    def fractions(self, horizon: int | None = None) -> dict[str, float]:
+        lab = self.label_at(horizon)
+        return {c.name: float(np.mean(lab == c)) for c in Chaos}
+
+    def bounded_at(self, horizon: int) -> np.ndarray:
+        """Which starts were still bounded after ``horizon`` periods."""
+        return (self.exit_period == -1) | (self.exit_period > horizon)
+
+    def bracket(self) -> dict[str, np.ndarray]:
+        """Per checkpoint N: the fractions of each label, and the bounded fraction at N. The
+        regular fraction at N bounds the fraction bounded forever from below (up to the
+        residual false-REGULAR rate, ~0.1-0.3 % of REGULAR starts: REPORT.md), the bounded
+        fraction at N from above."""
+        table: dict[str, np.ndarray] = {"horizon": self.horizons.copy()}
+        for c in Chaos:
+            table[c.name.lower()] = np.array(
+                [np.mean(self.checkpoint_labels[..., j] == c) for j in range(self.horizons.size)]
+            )
+        table["bounded"] = np.array([self.bounded_at(int(h)).mean() for h in self.horizons])
+        return table
+
+    def as_scan(self) -> ScanResult:
+        """The fates, exit periods, amplitudes and last states as ``scan``'s ``ScanResult``."""
+        return ScanResult(
+            self.params,
+            self.periods,
+            self.steps_per_period,
+            self.scheme,
+            self.rule,
+            self.fate,
+            self.exit_period,
+            self.amplitude,
+            self.x,
+            self.v,
+            work(self.fate, self.exit_period, self.periods),
+        )
+
+
+def labels(dig_x, dig_rot, megno, bounded) -> np.ndarray:
+    """``Chaos`` codes per checkpoint (last axis) from the indicators, with ``bounded`` (same
+    shape) False where the start had pulled in or escaped (those get UNDECIDED here: the
+    caller puts their fate)."""
+    with np.errstate(invalid="ignore"):
+        ok = (np.minimum(dig_x, dig_rot) > DIGITS_REGULAR) & (megno < MEGNO_REGULAR) & bounded
+        chaotic = (megno > MEGNO_CHAOTIC) & bounded
+    previous = np.zeros_like(ok)
+    previous[..., 1:] = ok[..., :-1]
+    out = np.full(ok.shape, Chaos.UNDECIDED, dtype=np.int8)
+    out[chaotic] = Chaos.CHAOTIC
+    out[ok & previous] = Chaos.REGULAR
+    return out
+
+
+def classify(
+    params: Params,
+    x0,
+    v0,
+    periods: int,
+    *,
+    horizons=None,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+    pull_in_x: float | None = None,
+    escape_x: float | None = None,
+    center=None,
+    progress: bool | None = None,
+    chunk: int | None = None,
+) -> ChaosResult:
+    """Label every start REGULAR, CHAOTIC, PULL_IN, ESCAPED or UNDECIDED at each checkpoint.
+
+    Parameters
+    ----------
+    params : Params
+        The model; c must be 0 (the labels are those of the conservative map).
+    x0, v0 : array_like
+        Initial conditions, broadcast to one shape (as for ``scan``).
+    periods : int
+        The horizon (the last checkpoint; an odd one is integrated in full, labelled at the
+        even number below).
+    horizons : list of int, optional
+        The checkpoints (even, increasing, <= periods); default ``birkhoff.ladder(periods)``:
+        2 x {100, 125, 150, 200, 250, 350, 500, 700, 1000, 1400, 2000, 2800, ...} and periods.
+    steps_per_period, scheme, pull_in_x, escape_x, progress
+        As for ``scan``.
+    center : (float, float), optional
+        z*, the centre of the rotation (default: ``central_orbit``'s section point).
+    chunk : int, optional
+        Periods per kernel call (default: timed; the results do not depend on it).
+
+    Returns
+    -------
+    ChaosResult
+        Labels at every checkpoint and the indicators behind them.
+
+    Raises
+    ------
+    ValueError
+        At c > 0 (no invariant circles: the labels do not apply), or for bad horizons.
+    """
+    require_conservative(params, "classify")
+    starts, periods = prepare(
+        params, x0, v0, periods, steps_per_period, scheme, pull_in_x, escape_x, center
+    )
+    hz = ladder(periods) if horizons is None else check_horizons(horizons)
+    if hz[-1] > periods:
+        raise ValueError(f"horizons = {hz.tolist()} exceed periods = {periods}")
+    wtab, wsum = weight_tables(hz)
+    n, nh = starts.x.size, hz.size
+    tan = np.zeros((n, 5))
+    tan[:, 0], tan[:, 1] = np.array(DEVIATION) / np.hypot(*DEVIATION)
+    acc = np.zeros((n, nh, 4))
+    out = np.full((n, nh, 5), np.nan)
+    tab, model, rule = starts.packed
+    N = starts.tab.steps
+
+    def call(active, k, done):
+        classify_kernel(
+            starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, tan, acc, out,
+            active, k, done, N, tab, model, rule, TILE, (float(starts.center[0]),
+            float(starts.center[1])), hz // 2, wtab, wsum,
+        )  # fmt: skip
+
+    drive(call, lambda: starts.fate == 0, periods, N, progress, "classify", chunk)
+    fate = starts.fate
+    exit_period = exit_periods(fate, starts.when, N)
+    amp = np.where(fate == Fate.PULL_IN, np.maximum(starts.amp, 1.0), starts.amp)
+    bounded = (exit_period[:, None] == -1) | (exit_period[:, None] > hz[None, :])
+    lab = labels(out[..., 0], out[..., 1], out[..., 3], bounded)
+    for f, c in ((Fate.PULL_IN, Chaos.PULL_IN), (Fate.ESCAPED, Chaos.ESCAPED)):
+        lab[(fate[:, None] == f) & ~bounded] = c
+    shape = starts.shape
+    grid = shape + (nh,)
+    return ChaosResult(
+        params,
+        periods,
+        N,
+        scheme,
+        starts.rule,
+        starts.center,
+        hz,
+        fate.reshape(shape),
+        exit_period.reshape(shape),
+        amp.reshape(shape),
+        starts.x.reshape(shape),
+        starts.v.reshape(shape),
+        lab.reshape(grid),
+        *(out[..., o].reshape(grid) for o in (0, 1, 2, 3, 4)),
+    )

@@ -1,0 +1,389 @@
+"""The numba kernels of ``pullin.chaos``, in the tile style of ``pullin.integrate.kernels``:
+tiles of trajectories in parallel, branch-free lane loops, finished lanes leave their tile at
+the end of each period.
+
+Both kernels stream, per start and per checkpoint of the ladder, the weighted Birkhoff sums of
+two observables: x at the section times and the rotation increment about the central T point
+z* = (x*, v*) (no orbit is stored). The increment is arg(z_{k+1} - z*) - arg(z_k - z*), arg
+measured clockwise (the flow turns clockwise in the (x, v) plane), wrapped to [0, 1) turns.
+That wrap is the exact lift: over a period the angle of z(t) - z*(t), followed along the T
+orbit's path at every step, advances by 0.44-0.72 turns for every start of Fig. 3's 60 x 60 grid
+bounded over 1000 periods (omega = 1.3; about 1/omega turns at other omegas), never by 0 or 1,
+so the section points alone determine it, with no per-step winding count. (A wrap to (-1/2, 1/2]
+instead breaks the observable on 4 % of the starts.)
+
+``classify_kernel`` carries one deviation vector through the tangent map of the same splitting
+(MEGNO and the FTLE); ``early_kernel`` has no tangent and calls ``period_of_tile`` itself, so its
+trajectories are ``scan``'s. ``period_of_tile_tangent`` repeats ``period_of_tile``'s arithmetic
+operation for operation (the test suite checks that the trajectories are bit-identical).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ..fates import fate_code
+from ..integrate.kernels import period_of_tile
+from ..model import force_and_derivative
+from .birkhoff import digits_of, locked_denominator, max_gap
+
+TWO_PI = 2.0 * math.pi
+STOPPED = 9.0  # the lane code of a start stopped as regular (not a Fate: it stays BOUNDED)
+
+
+@njit(cache=True, inline="always")
+def period_of_tile_tangent(xl, vl, al, bl, amp, code, when, m, step0, tab, model, rule):
+    """``period_of_tile`` with a deviation vector (al, bl) advanced by the tangent map of the
+    same kicks and drifts: x, v, amp, code and when come out exactly as there."""
+    kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
+    alpha, cubic = model
+    for j in range(m):
+        f, dfx = force_and_derivative(xl[j], kick0_V2, alpha, cubic)
+        vl[j] += kick0_w * f
+        bl[j] += kick0_w * dfx * al[j]
+    for i in range(kick_w.size):
+        st = i % s
+        g = drift_g[st]
+        e = drift_e[st]
+        w = kick_w[i]
+        V2 = kick_V2[i]
+        if st == s - 1:
+            stepno = float(step0 + i // s + 1)
+            for j in range(m):
+                xj = xl[j] + g * vl[j]
+                vj = vl[j] * e
+                aj = al[j] + g * bl[j]
+                bj = bl[j] * e
+                alive = code[j] == 0.0
+                amp[j] = max(amp[j], abs(min(xj, 1.0))) if alive else amp[j]
+                newc = fate_code(xj, vj, rule)
+                hit = alive and newc != 0.0
+                code[j] = newc if hit else code[j]
+                when[j] = stepno if hit else when[j]
+                f, dfx = force_and_derivative(xj, V2, alpha, cubic)
+                xl[j] = xj
+                vl[j] = vj + w * f
+                al[j] = aj
+                bl[j] = bj + w * dfx * aj
+        else:
+            for j in range(m):
+                xj = xl[j] + g * vl[j]
+                aj = al[j] + g * bl[j]
+                f, dfx = force_and_derivative(xj, V2, alpha, cubic)
+                xl[j] = xj
+                vl[j] = vl[j] * e + w * f
+                al[j] = aj
+                bl[j] = bl[j] * e + w * dfx * aj
+
+
+@njit(cache=True, inline="always")
+def _increments(xl, vl, thl, rl, m, center):
+    """The rotation increment of each lane over the period just done (turns, in [0, 1)) into
+    rl, and its new section angle into thl."""
+    xs, vs = center
+    for j in range(m):
+        th = math.atan2(vs - vl[j], xl[j] - xs)
+        r = (th - thl[j]) / TWO_PI
+        r -= math.floor(r)
+        rl[j] = r if r < 1.0 else 0.0
+        thl[j] = th
+
+
+@njit(cache=True, inline="always")
+def _accumulate(accl, xl, rl, m, per, j0, halves, wtab):
+    """Add z_per (its x) and the increment r_{per-1} to the WB sums of the checkpoints j0.. :
+    accl[jj, 0 or 1] the two halves' sums of x, accl[jj, 2 or 3] those of the increments."""
+    for jj in range(j0, halves.size):
+        mm = halves[jj]
+        k = per - 1  # the increment's index
+        if k >= 2 * mm:
+            continue
+        hr = 1 if k >= mm else 0
+        wr = wtab[jj, k - hr * mm]
+        row = accl[jj, 2 + hr]
+        for j in range(m):
+            row[j] += wr * rl[j]
+        if per < 2 * mm:  # the point's index
+            hx = 1 if per >= mm else 0
+            wx = wtab[jj, per - hx * mm]
+            row = accl[jj, hx]
+            for j in range(m):
+                row[j] += wx * xl[j]
+
+
+@njit(parallel=True, cache=True)
+def classify_kernel(
+    x, v, amp, fate, when, th, tan, acc, out, active, n_periods, period0, steps, tab, model,
+    rule, tile, center, halves, wtab, wsum,
+):  # fmt: skip
+    """Advance the starts ``active`` by n_periods from period0 (in place, like
+    ``ensemble_kernel``) with their deviation vectors and WB sums. tan (n, 5): the deviation
+    (a, b), sum ln d_k, sum k ln d_k, sum Y(k); acc (n, H, 4) the WB sums; at the checkpoint of
+    horizon 2 halves[jj], out[i, jj] receives dig_x, dig_rot, the rotation number, MEGNO <Y>
+    and the FTLE (per period)."""
+    n_active = active.size
+    n_tiles = (n_active + tile - 1) // tile
+    nh = halves.size
+    for t in prange(n_tiles):
+        lo = t * tile
+        m = min(n_active, lo + tile) - lo
+        idx = active[lo : lo + m].copy()
+        # checkpoints still ahead: only their sums travel
+        j0 = 0
+        while j0 < nh and 2 * halves[j0] <= period0:
+            j0 += 1
+        xl = np.empty(m)
+        vl = np.empty(m)
+        al = np.empty(m)
+        bl = np.empty(m)
+        ampl = np.empty(m)
+        thl = np.empty(m)
+        rl = np.empty(m)
+        sl = np.empty((3, m))
+        code = np.zeros(m)
+        wl = np.zeros(m)
+        accl = np.zeros((nh, 4, m))
+        for j in range(m):
+            gi = idx[j]
+            xl[j] = x[gi]
+            vl[j] = v[gi]
+            ampl[j] = amp[gi]
+            thl[j] = th[gi]
+            al[j] = tan[gi, 0]
+            bl[j] = tan[gi, 1]
+            for o in range(3):
+                sl[o, j] = tan[gi, 2 + o]
+            for jj in range(j0, nh):
+                for o in range(4):
+                    accl[jj, o, j] = acc[gi, jj, o]
+        for p in range(n_periods):
+            if m == 0:
+                break
+            per = period0 + p + 1
+            step0 = (per - 1) * steps
+            period_of_tile_tangent(xl, vl, al, bl, ampl, code, wl, m, step0, tab, model, rule)
+            _increments(xl, vl, thl, rl, m, center)
+            two_over = 2.0 / per
+            for j in range(m):
+                norm = math.sqrt(al[j] * al[j] + bl[j] * bl[j])
+                ld = math.log(norm)
+                al[j] /= norm
+                bl[j] /= norm
+                sl[0, j] += ld
+                sl[1, j] += per * ld
+                sl[2, j] += two_over * sl[1, j]
+            _accumulate(accl, xl, rl, m, per, j0, halves, wtab)
+            for jj in range(j0, nh):
+                if per == 2 * halves[jj]:
+                    wj = wsum[jj]
+                    for j in range(m):
+                        if code[j] == 0.0:
+                            gi = idx[j]
+                            out[gi, jj, 0] = digits_of(accl[jj, 0, j] / wj - accl[jj, 1, j] / wj)
+                            r1 = accl[jj, 2, j] / wj
+                            r2 = accl[jj, 3, j] / wj
+                            out[gi, jj, 1] = digits_of(r1 - r2)
+                            out[gi, jj, 2] = 0.5 * (r1 + r2)
+                            out[gi, jj, 3] = sl[2, j] / per
+                            out[gi, jj, 4] = sl[0, j] / per
+            k = 0
+            for j in range(m):
+                gi = idx[j]
+                amp[gi] = ampl[j]
+                if code[j] != 0.0:
+                    fate[gi] = np.int8(code[j])
+                    when[gi] = np.int64(wl[j])
+                    continue
+                x[gi] = xl[j]
+                v[gi] = vl[j]
+                idx[k] = gi
+                xl[k] = xl[j]
+                vl[k] = vl[j]
+                al[k] = al[j]
+                bl[k] = bl[j]
+                ampl[k] = ampl[j]
+                thl[k] = thl[j]
+                for o in range(3):
+                    sl[o, k] = sl[o, j]
+                for jj in range(j0, nh):
+                    for o in range(4):
+                        accl[jj, o, k] = accl[jj, o, j]
+                code[k] = 0.0
+                wl[k] = 0.0
+                k += 1
+            m = k
+        for j in range(m):  # the lanes still alive carry their state to the next call
+            gi = idx[j]
+            th[gi] = thl[j]
+            tan[gi, 0] = al[j]
+            tan[gi, 1] = bl[j]
+            for o in range(3):
+                tan[gi, 2 + o] = sl[o, j]
+            for jj in range(j0, nh):
+                for o in range(4):
+                    acc[gi, jj, o] = accl[jj, o, j]
+
+
+@njit(cache=True, inline="always")
+def may_stop(rot, dig_rot, spread, q0, q1, q2, q3, per, crit):
+    """The stop test of a start that passed the digits test at checkpoint ``per`` (crit: see
+    ``early.criteria``): the resonance guard; for an island orbit (rotation locked to p/q with
+    q < crit[2]) the quarter test at crit[9] and, if crit[10], no monotone trend of the quarter
+    maxima; for the others the quarter test at crit[1] and the gap test (crit[8] > 0)."""
+    q = locked_denominator(rot, dig_rot, int(crit[3]), crit[4], crit[5])
+    if q >= crit[2]:
+        return False  # near a high-order chain: sticky
+    if q > 0:  # an island torus of a low-order chain: its own rotation is unknown here
+        if spread > crit[9]:
+            return False
+        up = q0 < q1 and q1 < q2 and q2 < q3
+        down = q0 > q1 and q1 > q2 and q2 > q3
+        return not (crit[10] != 0.0 and (up or down))
+    if spread > crit[1]:
+        return False
+    if crit[8] > 0.0:
+        d = crit[11] * 10.0 ** (-dig_rot)
+        g = max(max_gap(rot - d, per), max(max_gap(rot, per), max_gap(rot + d, per)))
+        if g > crit[8]:
+            return False
+    if crit[12] != 0.0:
+        up = q0 < q1 and q1 < q2 and q2 < q3
+        down = q0 > q1 and q1 > q2 and q2 > q3
+        return not (up or down)
+    return True
+
+
+@njit(parallel=True, cache=True)
+def early_kernel(
+    x, v, amp, fate, when, th, acc, qmax, history, stop, info, active, n_periods, period0,
+    steps, tab, model, rule, tile, center, halves, wtab, wsum, crit,
+):  # fmt: skip
+    """``ensemble_kernel`` (its ``period_of_tile``, so ``scan``'s trajectories) plus, per start,
+    the WB sums (acc (n, H, 4)) and the largest |x| of each quarter of each checkpoint's
+    horizon (qmax (n, H, 4)). At a checkpoint a start stops (stop[i] = that period, fate
+    BOUNDED, x, v its section state there) when min(dig_x, dig_rot) > crit[0] there and at the
+    previous checkpoints that the bits of crit[7] ask for (bit 0 this one, bit 1 the previous, ...:
+    the per-start ``history`` of the test holds the same bits), every quarter's max |x| is within crit[1] of the max so far,
+    its rotation number is not locked to a p/q with crit[2] <= q <= crit[3] (tolerance max(crit[4]
+    10^-dig_rot, crit[5])) and the horizon is >= crit[6]. info[i]: digits, rotation number,
+    quarter spread and the four quarter maxima at the stop."""
+    dig_min = crit[0]
+    n_min = crit[6]
+    mask = np.int64(crit[7])
+    n_active = active.size
+    n_tiles = (n_active + tile - 1) // tile
+    nh = halves.size
+    for t in prange(n_tiles):
+        lo = t * tile
+        m = min(n_active, lo + tile) - lo
+        idx = active[lo : lo + m].copy()
+        j0 = 0
+        while j0 < nh and 2 * halves[j0] <= period0:
+            j0 += 1
+        xl = np.empty(m)
+        vl = np.empty(m)
+        ampl = np.empty(m)
+        pml = np.empty(m)
+        thl = np.empty(m)
+        rl = np.empty(m)
+        okl = np.empty(m, dtype=np.int64)
+        code = np.zeros(m)
+        wl = np.zeros(m)
+        accl = np.zeros((nh, 4, m))
+        ql = np.zeros((nh, 4, m))
+        for j in range(m):
+            gi = idx[j]
+            xl[j] = x[gi]
+            vl[j] = v[gi]
+            ampl[j] = amp[gi]
+            thl[j] = th[gi]
+            okl[j] = history[gi]
+            for jj in range(j0, nh):
+                for o in range(4):
+                    accl[jj, o, j] = acc[gi, jj, o]
+                    ql[jj, o, j] = qmax[gi, jj, o]
+        for p in range(n_periods):
+            if m == 0:
+                break
+            per = period0 + p + 1
+            for j in range(m):
+                pml[j] = 0.0
+            period_of_tile(xl, vl, pml, code, wl, m, (per - 1) * steps, tab, model, rule)
+            for j in range(m):
+                ampl[j] = max(ampl[j], pml[j])
+            _increments(xl, vl, thl, rl, m, center)
+            _accumulate(accl, xl, rl, m, per, j0, halves, wtab)
+            for jj in range(j0, nh):  # the quarter of the horizon that period per is in
+                mm = halves[jj]
+                if per > 2 * mm:
+                    continue
+                q2 = 2 * (per - 1)
+                qi = (1 if q2 >= mm else 0) + (1 if q2 >= 2 * mm else 0) + (1 if q2 >= 3 * mm else 0)
+                row = ql[jj, qi]
+                for j in range(m):
+                    row[j] = max(row[j], pml[j])
+                if per < 2 * mm:
+                    continue
+                wj = wsum[jj]
+                for j in range(m):
+                    if code[j] != 0.0:
+                        continue
+                    dx = digits_of(accl[jj, 0, j] / wj - accl[jj, 1, j] / wj)
+                    r1 = accl[jj, 2, j] / wj
+                    r2 = accl[jj, 3, j] / wj
+                    dr = digits_of(r1 - r2)
+                    dig = min(dx, dr)
+                    bits = (okl[j] << 1) | (1 if dig > dig_min else 0)
+                    okl[j] = bits
+                    if (bits & mask) == mask and per >= n_min:
+                        q0, q1, q2, q3 = ql[jj, 0, j], ql[jj, 1, j], ql[jj, 2, j], ql[jj, 3, j]
+                        spread = ampl[j] - min(min(q0, q1), min(q2, q3))
+                        rot = 0.5 * (r1 + r2)
+                        if may_stop(rot, dr, spread, q0, q1, q2, q3, per, crit):
+                            code[j] = STOPPED
+                            gi = idx[j]
+                            stop[gi] = per
+                            info[gi, 0] = dig
+                            info[gi, 1] = rot
+                            info[gi, 2] = spread
+                            for o in range(4):
+                                info[gi, 3 + o] = ql[jj, o, j]
+            k = 0
+            for j in range(m):
+                gi = idx[j]
+                amp[gi] = ampl[j]
+                if code[j] != 0.0:
+                    if code[j] == STOPPED:
+                        x[gi] = xl[j]
+                        v[gi] = vl[j]
+                    else:
+                        fate[gi] = np.int8(code[j])
+                        when[gi] = np.int64(wl[j])
+                    continue
+                x[gi] = xl[j]
+                v[gi] = vl[j]
+                idx[k] = gi
+                xl[k] = xl[j]
+                vl[k] = vl[j]
+                ampl[k] = ampl[j]
+                thl[k] = thl[j]
+                okl[k] = okl[j]
+                for jj in range(j0, nh):
+                    for o in range(4):
+                        accl[jj, o, k] = accl[jj, o, j]
+                        ql[jj, o, k] = ql[jj, o, j]
+                code[k] = 0.0
+                wl[k] = 0.0
+                k += 1
+            m = k
+        for j in range(m):
+            gi = idx[j]
+            th[gi] = thl[j]
+            history[gi] = okl[j]
+            for jj in range(j0, nh):
+                for o in range(4):
+                    acc[gi, jj, o] = accl[jj, o, j]
+                    qmax[gi, jj, o] = ql[jj, o, j]
