@@ -47,6 +47,7 @@ step_grid: int = 30  # initial conditions per axis of the step study
 step_periods: int = 100  # horizon of the step study
 steps: list[int] = [64, 128]  # steps per period of the step study
 steps_per_period: int = 64  # steps per period of the map (the step check below)
+backend: str = "cpu"  # "cpu", or "cuda" to run the scans on a GPU
 
 # %%
 import numpy as np
@@ -77,7 +78,9 @@ def amplitude_scan(n, periods, N):
     """``scan`` of an n x n grid of the domain (cached on disk under its inputs)."""
     X, V = np.meshgrid(np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n))
     inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N}
-    compute = lambda: scan(p, X, V, periods, steps_per_period=N, progress=True)  # noqa: E731
+    compute = lambda: scan(  # noqa: E731
+        p, X, V, periods, steps_per_period=N, progress=True, backend=cfg.backend
+    )
     return cached_result("amplitude", inputs, compute, code="pullin.integrate")
 
 

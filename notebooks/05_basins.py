@@ -48,6 +48,7 @@ sweep_dampings: list[float] = [0.002, 0.006]  # c values of the damping sweep
 sweep_grid: int = 20  # initial conditions per axis of the damping sweep
 steps_per_period: int = 64  # integration steps per forcing period (the step check below)
 step_grid: int = 20  # initial conditions per axis of the step check
+backend: str = "cpu"  # "cpu", or "cuda" to label the basins on a GPU
 
 # %%
 import numpy as np
@@ -92,6 +93,7 @@ def labelled(c, n, periods):
         seed_range=tuple(cfg.x_range),
         discover=cfg.discover_samples,
         steps_per_period=N,
+        backend=cfg.backend,
     )
     X, V = np.meshgrid(np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n))
     inputs = {"params": model(c), "x0": X, "v0": V, "periods": periods, "N": N}

@@ -52,20 +52,24 @@ atlas_omegas: int = 3  # omega values of the atlas
 atlas_fs: int = 3  # f values of the atlas
 atlas_grid: int = 10  # initial conditions per axis of each atlas tile
 atlas_periods: int = 40  # horizon of each atlas tile
-steps_per_period: int = 128  # integration steps per forcing period
+steps_per_period: int = 64  # integration steps per forcing period (the step check below)
+backend: str = "cpu"  # "cpu", or "cuda" for the erosion profiles' scans on a GPU
 n_workers: int = 2  # dask workers of the LocalCluster
 scheduler_address: str = ""  # an existing dask scheduler ("" starts a LocalCluster)
 
 # %%
+import dataclasses
 import math
 
 import numpy as np
 
-from pullin import AtlasSpec, Params, a_alpha, safety_atlas
+from pullin import AtlasSpec, AttractorMapper, Params, a_alpha, safety_atlas
 from pullin.cache import cache_directory
+from pullin.atlas import tile
 from pullin.integrity import erosion_profile
 from pullin.paper import figures_damping as figures
 from pullin.paper.notebook import Outputs, check_parameters
+from pullin.paper.pins import step_check
 from pullin.paper.plotting import apply_style
 
 cfg = check_parameters(
@@ -92,7 +96,7 @@ out = Outputs(
     cfg.figure_dir,
     "07_integrity",
     figures=["integrity_erosion", "safety_atlas"],
-    tables=["integrity_erosion", "safety_atlas"],
+    tables=["integrity_erosion", "safety_atlas", "integrity_step_check"],
 )
 f_exist = math.sqrt(a_alpha(cfg.alpha)) - abs(cfg.Vd)  # V_M^2 = (Vd + f)^2 <= A_alpha
 print(
@@ -121,6 +125,7 @@ profile = erosion_profile(
     basin_c=cfg.basin_c,
     basin_periods=cfg.basin_periods,
     steps_per_period=cfg.steps_per_period,
+    backend=cfg.backend,
 )
 out.table("integrity_erosion", profile.columns)
 out.figure(figures.integrity_erosion(profile, cfg.profile_omegas, f_exist), "integrity_erosion")
@@ -154,6 +159,30 @@ W, F = np.meshgrid(omegas, fs, indexing="ij")
 out.table("safety_atlas", {"omega": W.ravel(), "f": F.ravel(), **{k: v.ravel() for k, v in atlas.items()}})
 fig = figures.safety_atlas(atlas, omegas, fs, f_exist, cfg.atlas_grid, cfg.atlas_periods)
 out.figure(fig, "safety_atlas")
+
+# %% [markdown]
+# **The step check.** The atlas tile nearest (omega, f) = (1.3, 0.3) and the T and 3T basin
+# fractions there at c = `basin_c` (30^2 grid) at N and 2N steps per period move by less than
+# their pins (`pullin.paper.pins`).
+
+# %%
+w, f = omegas[np.argmin(abs(omegas - 1.3))], fs[np.argmin(abs(fs - 0.3))]
+X30, V30 = np.meshgrid(np.linspace(*cfg.x_range, 30), np.linspace(*cfg.v_range, 30))
+
+
+def at_steps(n):
+    spec_n = dataclasses.replace(spec, steps_per_period=n)
+    values = tile(spec_n, w, f, str(cache_directory() / "atlas"))
+    pc = Params(alpha=cfg.alpha, Vd=cfg.Vd, f=0.3, omega=1.3, c=cfg.basin_c)
+    mapper = AttractorMapper(pc, cfg.basin_periods, discover=0, steps_per_period=n)
+    return {**values, **mapper.basins_fractions(X30, V30)}
+
+
+tolerances = {"safe_fraction": "atlas_safe_fraction", "integrity_radius": "atlas_integrity_radius"}
+tolerances |= {"T": "basin_fraction_30", "3T": "basin_fraction_30"}
+steps = step_check(at_steps, cfg.steps_per_period, tolerances)
+out.table("integrity_step_check", steps.table())
+assert all(steps.passes), steps
 
 # %%
 manifest = out.finish()

@@ -199,12 +199,14 @@ def _open_and_run(page, lab, name: str):
     _settle(page)
     _not_modified(page, name)
     _no_news_popup(page)
+    started = time.monotonic()
     _run_all_cells(page)
     status = page.locator(".pullin-status")
     failed = page.locator(".jp-OutputArea-output[data-mime-type*='error']")
     status.or_(failed).first.wait_for(timeout=RUN_TIMEOUT_MS)
     assert failed.count() == 0, failed.first.inner_text()[-2000:]
     expect(status).to_contain_text("redraw #1", timeout=REDRAW_TIMEOUT_MS)
+    print(f"{name}: Run All Cells to the explorer's first draw {time.monotonic() - started:.1f} s")
     canvas = page.locator(".jupyter-matplotlib-canvas-div canvas").last
     canvas.scroll_into_view_if_needed()
     time.sleep(1.0)

@@ -40,7 +40,7 @@ def test_papermill_parses_every_parameter(notebook, tmp_path):
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
-@pytest.mark.parametrize("profile", ["paper", "quick"])
+@pytest.mark.parametrize("profile", profiles())
 def test_params_files_match_the_parameters_cell(notebook, profile):
     names = _parameter_names(notebook)
     loaded = yaml.safe_load((ROOT / "params" / profile / f"{notebook.stem}.yaml").read_text())

@@ -12,3 +12,4 @@ step_grid: 150
 step_periods: 1000
 steps: [64, 128, 256]
 steps_per_period: 64
+backend: cpu

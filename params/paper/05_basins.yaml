@@ -12,4 +12,5 @@ discover_samples: 30
 sweep_dampings: [0.00025, 0.0005, 0.001, 0.002, 0.004, 0.006, 0.0075]
 sweep_grid: 150
 steps_per_period: 64
+backend: cpu
 step_grid: 30

@@ -15,6 +15,7 @@ atlas_omegas: 16
 atlas_fs: 16
 atlas_grid: 50
 atlas_periods: 500
-steps_per_period: 128
+steps_per_period: 64
+backend: cpu
 n_workers: 2
 scheduler_address: ""

@@ -12,3 +12,4 @@ step_grid: 30
 step_periods: 100
 steps: [64, 128]
 steps_per_period: 64
+backend: cpu

@@ -12,4 +12,5 @@ discover_samples: 10
 sweep_dampings: [0.002, 0.006]
 sweep_grid: 20
 steps_per_period: 64
+backend: cpu
 step_grid: 20

@@ -15,6 +15,7 @@ atlas_omegas: 3
 atlas_fs: 3
 atlas_grid: 10
 atlas_periods: 40
-steps_per_period: 128
+steps_per_period: 64
+backend: cpu
 n_workers: 2
 scheduler_address: ""

@@ -198,11 +198,13 @@ def erosion_profile(
     basin_c: float,
     basin_periods: int,
     steps_per_period: int = 128,
+    backend: str = "cpu",
 ) -> ErosionProfile:
     """For each (omega, f): the bounded set of a ``grid``^2 grid after ``bounded_periods``
     periods at c = 0, and the basins of the T and 3T attractors at c = ``basin_c`` (the
     ``AttractorMapper``'s: the central T orbit and the continuation of the c = 0 elliptic 3T
-    orbit crossing v = 0 in x_range; no discovery), with their GIM, IF and LIM."""
+    orbit crossing v = 0 in x_range; no discovery), with their GIM, IF and LIM. ``backend``
+    runs the scans and the basin labelling on "cpu" or "cuda"."""
     xs, vs = np.linspace(*x_range, grid), np.linspace(*v_range, grid)
     X, V = np.meshgrid(xs, vs)
     N = steps_per_period
@@ -210,7 +212,8 @@ def erosion_profile(
     for omega in omegas:
         for f in fs:
             p0 = Params(alpha=alpha, Vd=Vd, f=f, omega=omega)
-            safe = scan(p0, X, V, bounded_periods, steps_per_period=N).fate == Fate.BOUNDED
+            safe = scan(p0, X, V, bounded_periods, steps_per_period=N, backend=backend)
+            safe = safe.fate == Fate.BOUNDED
             try:
                 centre = central_orbit(p0, steps_per_period=N).points[0]
                 lim0 = lim(safe, xs, vs, centre) if _inside(centre, xs, vs) else 0.0
@@ -223,6 +226,7 @@ def erosion_profile(
                 seed_range=tuple(x_range),
                 discover=0,
                 steps_per_period=N,
+                backend=backend,
             )
             measures = {}
             if mapper.attractors:
