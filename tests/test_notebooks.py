@@ -163,7 +163,7 @@ def test_a_yaml_syntax_error_is_one_line_from_the_pipeline(tmp_path, capsys):
 
 def test_an_unknown_profile_lists_the_profiles(capsys):
     assert main(["notebooks/01_theorems.py", "--profile", "bogus"]) == 2
-    assert "choose one of ('paper', 'quick'" in capsys.readouterr().err
+    assert "choose one of ('gpu', 'paper', 'quick')" in capsys.readouterr().err
     out = subprocess.run(
         ["make", "-n", "figures", "PROFILE=bogus"], cwd=ROOT, capture_output=True, text=True
     )

@@ -128,10 +128,10 @@ def basin_bench(grid: int, periods: int, N: int) -> bool:
     xg, vg = np.meshgrid(np.linspace(-0.41, 0.55, grid), np.linspace(-0.41, 0.41, grid))
     early.basins_of_attraction(xg[:1, :4], vg[:1, :4])  # warm up
     t0 = time.perf_counter()
-    a = early.basins_of_attraction(xg, vg)
+    a = early.basins_of_attraction(xg, vg, progress=False)
     t_early = time.perf_counter() - t0
     t0 = time.perf_counter()
-    b = full.basins_of_attraction(xg, vg)
+    b = full.basins_of_attraction(xg, vg, progress=False)
     t_full = time.perf_counter() - t0
     agree = float(np.mean(a.label == b.label))
     radii = ", ".join(f"{x.name} {x.radius:.2e}" for x in early.attractors)

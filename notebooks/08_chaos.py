@@ -1,0 +1,214 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
+#   kernelspec:
+#     display_name: Python (pullin)
+#     language: python
+#     name: pullin
+# ---
+
+# %% [markdown]
+# # Beyond the paper: regular, chaotic or pull-in
+#
+# At c = 0 the question of Fig. 3, "which starts stay bounded", has no finite-horizon answer:
+# the bounded fraction of the Fig. 3 grid falls from 0.784 at 100 periods to 0.724 at 5000 and
+# still drifts by ~0.7 % per doubling as the chaotic layer leaks. Which starts lie on invariant
+# circles does have an answer: `pullin.chaos.classify` labels each start REGULAR (weighted
+# Birkhoff digits of x and of the rotation number above 6 and MEGNO below 2.5, at this checkpoint
+# and the previous one), CHAOTIC (MEGNO above 5), PULL_IN / ESCAPED (the proved fates) or
+# UNDECIDED (neither). The regular fraction at N bounds the forever-bounded fraction from below,
+# the bounded fraction at N from above: the **bracket**, against the horizon.
+#
+# * the label map at omega = 1.3 on Fig. 3's grid (500 x 500 in the paper profile), and at Fig.
+#   2's four omegas on a coarser grid (200 x 200 and 1000 periods in the paper profile, to keep
+#   those four within ~3 minutes on 2 cores);
+# * the rotation number about the T point: its plateaus are the island chains, checked against
+#   the orbit finder's chains;
+# * the standard map, on which the indicators are validated (Greene's golden circle);
+# * early termination: `scan_until_regular`, the scan that stops regular starts, against the
+#   full scan (trajectory-periods and the worst amplitude difference; wall times are printed,
+#   not tabulated).
+#
+# The labels need c = 0. The defaults below are the quick profile; `make figures` runs the paper
+# profile.
+
+# %% tags=["parameters"]
+params_file: str = ""  # YAML file papermill ran this notebook from ("" when run by hand)
+figure_dir: str = "../build/figures/interactive"  # where figures and tables are written
+interactive: bool = True  # run the explorer cell at the end (the pipeline sets it false)
+alpha: float = 0.5  # graphene nonlinearity (section 4)
+Vd: float = 0.01  # DC voltage (section 4)
+f: float = 0.3  # AC amplitude (section 4)
+omega: float = 1.3  # forcing frequency of Fig. 3
+grid: int = 40  # initial conditions per axis at omega
+x_range: list[float] = [-0.4, 0.55]  # x0 interval of Fig. 3
+v_range: list[float] = [-0.4, 0.4]  # v0 interval of Fig. 3
+periods: int = 1000  # the horizon (last checkpoint) at omega
+omegas: list[float] = [1.2, 1.25, 1.3, 1.35]  # Fig. 2's forcing frequencies
+omegas_grid: int = 24  # initial conditions per axis at each of the omegas
+omegas_periods: int = 500  # the horizon at each of the omegas
+line_starts: int = 200  # starts on v0 = 0 across x_range for the rotation profile
+chain_periods: list[int] = [3, 5, 7, 8, 11]  # island chains nT to check the plateaus against
+standard_grid: int = 12  # starts per axis on the standard map's torus
+standard_half: int = 10000  # half the iterates of each standard-map orbit
+early_grid: int = 24  # initial conditions per axis of the early-termination check
+early_periods: int = 1000  # its horizon
+steps_per_period: int = 128  # steps per period
+
+# %%
+import time
+
+import numpy as np
+
+from pullin import Params, central_orbit, scan, symmetric_orbits
+from pullin.cache import cached_result
+from pullin.chaos import Chaos, circle_start, classify, scan_until_regular, standard_indicators
+from pullin.paper import figures_chaos as figures
+from pullin.paper.notebook import Outputs, check_parameters
+from pullin.paper.plotting import apply_style
+
+cfg = check_parameters(
+    globals(),
+    ranges={
+        "omegas_grid": (2, 4000), "omegas_periods": (4, 10**6), "line_starts": (2, 10**5),
+        "chain_periods": (1, 60), "standard_grid": (2, 200), "standard_half": (10, 10**6),
+        "early_grid": (2, 4000), "early_periods": (4, 10**6),
+    },
+)  # fmt: skip
+apply_style()
+out = Outputs(
+    cfg.figure_dir,
+    "08_chaos",
+    figures=["chaos_map", "chaos_map_omegas", "chaos_bracket", "chaos_rotation", "chaos_standard"],
+    tables=["chaos_fractions", "chaos_chains", "chaos_standard", "chaos_early_termination"],
+)
+N = cfg.steps_per_period
+
+
+def section4(om):
+    return Params(alpha=cfg.alpha, Vd=cfg.Vd, f=cfg.f, omega=om)
+
+
+def labelled(om, n, periods):
+    """``classify`` of an n x n grid of the domain at omega = om (cached on disk)."""
+    p = section4(om)
+    xs, vs = np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n)
+    X, V = np.meshgrid(xs, vs)
+    inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N}
+    compute = lambda: classify(p, X, V, periods, steps_per_period=N, progress=True)  # noqa: E731
+    return xs, vs, cached_result("chaos", inputs, compute, code="pullin.chaos")
+
+
+# %% [markdown]
+# ## The label map at omega = 1.3 and the bracket
+
+# %%
+p = section4(cfg.omega)
+with cfg.requires("the central T orbit inside the domain"):
+    T = central_orbit(p, steps_per_period=N)
+xs, vs, main = labelled(cfg.omega, cfg.grid, cfg.periods)
+cfg.premise(main.fraction if False else np.mean(main.fate == 0) > 0, "every start pulls in")
+print("counts at the horizon:", main.counts())
+chains = {n: symmetric_orbits(p, n, tuple(cfg.x_range), steps_per_period=N) for n in cfg.chain_periods}
+elliptic = [o for found in chains.values() for o in found if o.stable]
+title = rf"$\omega$ = {cfg.omega}, c = 0, {cfg.grid}$^2$ ICs, labels at {main.horizons[-1]} periods"
+out.figure(figures.chaos_map(xs, vs, main, elliptic, title), "chaos_map")
+maps = {om: labelled(om, cfg.omegas_grid, cfg.omegas_periods) for om in cfg.omegas}
+rows = {k: [] for k in ("omega", "grid", "horizon", *[c.name.lower() for c in Chaos], "bounded")}
+for om, n, res in [(cfg.omega, cfg.grid, main)] + [(om, cfg.omegas_grid, m[2]) for om, m in maps.items()]:
+    for key, values in {"omega": [om] * res.horizons.size, "grid": [n] * res.horizons.size, **res.bracket()}.items():
+        rows[key].extend(np.asarray(values).tolist())
+table = {k: np.asarray(v) for k, v in rows.items()}
+out.table("chaos_fractions", {k: table[k] for k in ("omega", "horizon", "regular", "chaotic", "pull_in", "escaped", "bounded", "undecided", "grid")})
+for h in main.horizons[[0, -1]]:
+    print(f"omega {cfg.omega}, N = {h}: regular {main.fractions(h)['REGULAR']:.4f} <= bounded forever <= bounded at N {main.bounded_at(h).mean():.4f}")
+suptitle = f"c = 0, {cfg.omegas_grid}$^2$ ICs, labels at {cfg.omegas_periods} periods (white: pull-in)"
+out.figure(figures.chaos_maps(maps, suptitle), "chaos_map_omegas")
+out.figure(figures.chaos_bracket(table, cfg.omega), "chaos_bracket")
+
+# %% [markdown]
+# ## The rotation number: its plateaus are the island chains
+#
+# A start in an island of an nT chain turns about the T point at exactly m/n turns per period.
+# The orbit finder's elliptic nT orbits (their own rotation measured the same way) must sit on
+# the plateaus of the profile along v(0) = 0.
+
+# %%
+line_x = np.linspace(*cfg.x_range, cfg.line_starts)
+line = classify(p, line_x, 0.0 * line_x, cfg.periods, steps_per_period=N, progress=False)
+found, rows = {}, {k: [] for k in ("period", "x", "v", "rotation", "m", "line_starts_locked", "plateau_x_min", "plateau_x_max")}
+for n, orbits in chains.items():
+    for o in (o for o in orbits if o.stable):
+        rho = classify(p, o.points[:, 0], o.points[:, 1], 40 * n, horizons=[40 * n], steps_per_period=N, center=main.center, progress=False).rotation
+        m = int(round(float(rho[0]) * n))
+        cfg.premise(np.allclose(rho, m / n, atol=1e-9), f"the {n}T orbit turns {rho} times, not m/{n}")
+        locked = (line.label == Chaos.REGULAR) & (np.abs(line.rotation - m / n) < 1e-7)
+        z = o.on_axis()
+        span = (line_x[locked].min(), line_x[locked].max()) if locked.any() else (np.nan, np.nan)
+        for key, value in zip(rows, (n, z[0], z[1], m / n, m, locked.sum(), *span), strict=True):
+            rows[key].append(float(value))
+        found[n] = (m / n, [o])
+out.table("chaos_chains", rows)
+print({n: rho for n, (rho, _) in found.items()}, "line starts locked:", rows["line_starts_locked"])
+out.figure(figures.rotation_map(xs, vs, main, line_x, line, found), "chaos_rotation")
+
+# %% [markdown]
+# ## Validation on the standard map p' = p + k sin q, q' = q + p'
+#
+# Most of the torus is filled with invariant circles at k = 0.5 (more than 10 digits within
+# 2 x 10^4 iterates), most of it is chaotic at k = 1.5 (below 5); the golden-mean circle is
+# regular below Greene's k_c = 0.971635 and gone above it.
+
+# %%
+g = (np.arange(cfg.standard_grid) + 0.5) / cfg.standard_grid * 2 * np.pi
+Q, P = (a.ravel() for a in np.meshgrid(g, g))
+grids = {k: (Q, P, np.array([standard_indicators(a, b, k, cfg.standard_half).digits for a, b in zip(Q, P)])) for k in (0.5, 1.5)}
+ks = [0.5, 0.8, 0.9, 0.95, 0.97, 1.0, 1.05, 1.2]
+golden = [standard_indicators(0.0, circle_start(k, half=cfg.standard_half), k, cfg.standard_half) for k in ks]
+std = {"k": ks, "digits": [r.digits for r in golden], "megno": [r.megno for r in golden], "rotation": [r.rotation for r in golden]}
+out.table("chaos_standard", std)
+print("torus grid above 10 digits:", {k: float(np.mean(d > 10)) for k, (_, _, d) in grids.items()})
+out.figure(figures.standard_validation(grids, std), "chaos_standard")
+
+# %% [markdown]
+# ## Early termination: the scan that stops regular starts
+#
+# A start stopped as regular keeps the fate BOUNDED and the amplitude so far; the picture must
+# be the full scan's (every stopped start bounded at the horizon, amplitudes within 1e-3).
+
+# %%
+X, V = np.meshgrid(np.linspace(*cfg.x_range, cfg.early_grid), np.linspace(*cfg.v_range, cfg.early_grid))
+started = time.perf_counter()
+full = scan(p, X, V, cfg.early_periods, steps_per_period=N, progress=False)
+middle = time.perf_counter()
+early = scan_until_regular(p, X, V, cfg.early_periods, steps_per_period=N, progress=False)
+seconds = (middle - started, time.perf_counter() - middle)
+st = early.stopped
+worst = float(np.abs(early.result.amplitude - full.amplitude)[st].max()) if st.any() else 0.0
+check = {"grid": [cfg.early_grid], "periods": [cfg.early_periods], "stopped": [int(st.sum())],
+         "period_ratio": [full.work_periods / early.result.work_periods],
+         "worst_amplitude_difference": [worst], "fates_changed": [int(np.sum(early.result.fate != full.fate))]}  # fmt: skip
+out.table("chaos_early_termination", check)
+print(check, f"wall: scan {seconds[0]:.1f} s, early {seconds[1]:.1f} s ({seconds[0] / seconds[1]:.2f}x)")
+cfg.premise(check["fates_changed"][0] == 0 and worst < 1e-3, "early termination changed the picture")
+
+# %%
+manifest = out.finish()
+print("\n".join(manifest["files"]))
+
+# %% [markdown]
+# ## Explore (interactive sessions only)
+
+# %% tags=["explorer"]
+if cfg.interactive:
+    from IPython.display import display
+
+    from pullin.widgets import MapExplorer
+
+    display(MapExplorer(p, x_range=cfg.x_range, v_range=cfg.v_range, quantity="amplitude"))
