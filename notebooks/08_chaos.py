@@ -113,22 +113,50 @@ p = section4(cfg.omega)
 with cfg.requires("the central T orbit inside the domain"):
     T = central_orbit(p, steps_per_period=N)
 xs, vs, main = labelled(cfg.omega, cfg.grid, cfg.periods)
-cfg.premise(main.fraction if False else np.mean(main.fate == 0) > 0, "every start pulls in")
+cfg.premise(np.mean(main.fate == 0) > 0, "every start of the grid pulls in or escapes")
 print("counts at the horizon:", main.counts())
-chains = {n: symmetric_orbits(p, n, tuple(cfg.x_range), steps_per_period=N) for n in cfg.chain_periods}
+chains = {
+    n: symmetric_orbits(p, n, tuple(cfg.x_range), steps_per_period=N) for n in cfg.chain_periods
+}
 elliptic = [o for found in chains.values() for o in found if o.stable]
 title = rf"$\omega$ = {cfg.omega}, c = 0, {cfg.grid}$^2$ ICs, labels at {main.horizons[-1]} periods"
 out.figure(figures.chaos_map(xs, vs, main, elliptic, title), "chaos_map")
 maps = {om: labelled(om, cfg.omegas_grid, cfg.omegas_periods) for om in cfg.omegas}
 rows = {k: [] for k in ("omega", "grid", "horizon", *[c.name.lower() for c in Chaos], "bounded")}
-for om, n, res in [(cfg.omega, cfg.grid, main)] + [(om, cfg.omegas_grid, m[2]) for om, m in maps.items()]:
-    for key, values in {"omega": [om] * res.horizons.size, "grid": [n] * res.horizons.size, **res.bracket()}.items():
+for om, n, res in [(cfg.omega, cfg.grid, main)] + [
+    (om, cfg.omegas_grid, m[2]) for om, m in maps.items()
+]:
+    for key, values in {
+        "omega": [om] * res.horizons.size,
+        "grid": [n] * res.horizons.size,
+        **res.bracket(),
+    }.items():
         rows[key].extend(np.asarray(values).tolist())
 table = {k: np.asarray(v) for k, v in rows.items()}
-out.table("chaos_fractions", {k: table[k] for k in ("omega", "horizon", "regular", "chaotic", "pull_in", "escaped", "bounded", "undecided", "grid")})
+out.table(
+    "chaos_fractions",
+    {
+        k: table[k]
+        for k in (
+            "omega",
+            "horizon",
+            "regular",
+            "chaotic",
+            "pull_in",
+            "escaped",
+            "bounded",
+            "undecided",
+            "grid",
+        )
+    },
+)
 for h in main.horizons[[0, -1]]:
-    print(f"omega {cfg.omega}, N = {h}: regular {main.fractions(h)['REGULAR']:.4f} <= bounded forever <= bounded at N {main.bounded_at(h).mean():.4f}")
-suptitle = f"c = 0, {cfg.omegas_grid}$^2$ ICs, labels at {cfg.omegas_periods} periods (white: pull-in)"
+    print(
+        f"omega {cfg.omega}, N = {h}: regular {main.fractions(h)['REGULAR']:.4f} <= bounded forever <= bounded at N {main.bounded_at(h).mean():.4f}"
+    )
+suptitle = (
+    f"c = 0, {cfg.omegas_grid}$^2$ ICs, labels at {cfg.omegas_periods} periods (white: pull-in)"
+)
 out.figure(figures.chaos_maps(maps, suptitle), "chaos_map_omegas")
 out.figure(figures.chaos_bracket(table, cfg.omega), "chaos_bracket")
 
@@ -142,20 +170,22 @@ out.figure(figures.chaos_bracket(table, cfg.omega), "chaos_bracket")
 # %%
 line_x = np.linspace(*cfg.x_range, cfg.line_starts)
 line = classify(p, line_x, 0.0 * line_x, cfg.periods, steps_per_period=N, progress=False)
-found, rows = {}, {k: [] for k in ("period", "x", "v", "rotation", "m", "line_starts_locked", "plateau_x_min", "plateau_x_max")}
-for n, orbits in chains.items():
-    for o in (o for o in orbits if o.stable):
-        rho = classify(p, o.points[:, 0], o.points[:, 1], 40 * n, horizons=[40 * n], steps_per_period=N, center=main.center, progress=False).rotation
-        m = int(round(float(rho[0]) * n))
-        cfg.premise(np.allclose(rho, m / n, atol=1e-9), f"the {n}T orbit turns {rho} times, not m/{n}")
-        locked = (line.label == Chaos.REGULAR) & (np.abs(line.rotation - m / n) < 1e-7)
-        z = o.on_axis()
-        span = (line_x[locked].min(), line_x[locked].max()) if locked.any() else (np.nan, np.nan)
-        for key, value in zip(rows, (n, z[0], z[1], m / n, m, locked.sum(), *span), strict=True):
-            rows[key].append(float(value))
-        found[n] = (m / n, [o])
+keys = ("period", "x", "v", "rotation", "line_starts_locked", "plateau_x_min", "plateau_x_max")
+found, rows = {}, {k: [] for k in keys}
+for o in elliptic:
+    n = o.period
+    rho = classify(
+        p, *o.points.T, 40 * n, horizons=[40 * n], steps_per_period=N, center=main.center
+    ).rotation
+    m = round(float(rho[0]) * n)
+    cfg.premise(np.allclose(rho, m / n, atol=1e-9), f"the {n}T orbit turns {rho}, not m/{n}")
+    locked = (line.label == Chaos.REGULAR) & (np.abs(line.rotation - m / n) < 1e-7)
+    span = (line_x[locked].min(), line_x[locked].max()) if locked.any() else (np.nan, np.nan)
+    for key, value in zip(keys, (n, *o.on_axis(), m / n, locked.sum(), *span), strict=True):
+        rows[key].append(float(value))
+    found.setdefault(n, (m / n, []))[1].append(o)
 out.table("chaos_chains", rows)
-print({n: rho for n, (rho, _) in found.items()}, "line starts locked:", rows["line_starts_locked"])
+print(dict(zip(rows["period"], rows["line_starts_locked"], strict=True)), "line starts locked")
 out.figure(figures.rotation_map(xs, vs, main, line_x, line, found), "chaos_rotation")
 
 # %% [markdown]
@@ -168,10 +198,25 @@ out.figure(figures.rotation_map(xs, vs, main, line_x, line, found), "chaos_rotat
 # %%
 g = (np.arange(cfg.standard_grid) + 0.5) / cfg.standard_grid * 2 * np.pi
 Q, P = (a.ravel() for a in np.meshgrid(g, g))
-grids = {k: (Q, P, np.array([standard_indicators(a, b, k, cfg.standard_half).digits for a, b in zip(Q, P)])) for k in (0.5, 1.5)}
+grids = {
+    k: (
+        Q,
+        P,
+        np.array([standard_indicators(a, b, k, cfg.standard_half).digits for a, b in zip(Q, P)]),
+    )
+    for k in (0.5, 1.5)
+}
 ks = [0.5, 0.8, 0.9, 0.95, 0.97, 1.0, 1.05, 1.2]
-golden = [standard_indicators(0.0, circle_start(k, half=cfg.standard_half), k, cfg.standard_half) for k in ks]
-std = {"k": ks, "digits": [r.digits for r in golden], "megno": [r.megno for r in golden], "rotation": [r.rotation for r in golden]}
+golden = [
+    standard_indicators(0.0, circle_start(k, half=cfg.standard_half), k, cfg.standard_half)
+    for k in ks
+]
+std = {
+    "k": ks,
+    "digits": [r.digits for r in golden],
+    "megno": [r.megno for r in golden],
+    "rotation": [r.rotation for r in golden],
+}
 out.table("chaos_standard", std)
 print("torus grid above 10 digits:", {k: float(np.mean(d > 10)) for k, (_, _, d) in grids.items()})
 out.figure(figures.standard_validation(grids, std), "chaos_standard")
@@ -183,7 +228,9 @@ out.figure(figures.standard_validation(grids, std), "chaos_standard")
 # be the full scan's (every stopped start bounded at the horizon, amplitudes within 1e-3).
 
 # %%
-X, V = np.meshgrid(np.linspace(*cfg.x_range, cfg.early_grid), np.linspace(*cfg.v_range, cfg.early_grid))
+X, V = np.meshgrid(
+    np.linspace(*cfg.x_range, cfg.early_grid), np.linspace(*cfg.v_range, cfg.early_grid)
+)
 started = time.perf_counter()
 full = scan(p, X, V, cfg.early_periods, steps_per_period=N, progress=False)
 middle = time.perf_counter()
@@ -192,11 +239,16 @@ seconds = (middle - started, time.perf_counter() - middle)
 st = early.stopped
 worst = float(np.abs(early.result.amplitude - full.amplitude)[st].max()) if st.any() else 0.0
 check = {"grid": [cfg.early_grid], "periods": [cfg.early_periods], "stopped": [int(st.sum())],
-         "period_ratio": [full.work_periods / early.result.work_periods],
+         "period_ratio": [early.saving],
          "worst_amplitude_difference": [worst], "fates_changed": [int(np.sum(early.result.fate != full.fate))]}  # fmt: skip
 out.table("chaos_early_termination", check)
-print(check, f"wall: scan {seconds[0]:.1f} s, early {seconds[1]:.1f} s ({seconds[0] / seconds[1]:.2f}x)")
-cfg.premise(check["fates_changed"][0] == 0 and worst < 1e-3, "early termination changed the picture")
+print(
+    check,
+    f"wall: scan {seconds[0]:.1f} s, early {seconds[1]:.1f} s ({seconds[0] / seconds[1]:.2f}x)",
+)
+cfg.premise(
+    check["fates_changed"][0] == 0 and worst < 1e-3, "early termination changed the picture"
+)
 
 # %%
 manifest = out.finish()

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from pullin import AttractorMapper, Params, attractor, find_orbit, stroboscopic_map
-from pullin.basins import _free_name, discover, find_attractors
+from pullin.basins import discover, find_attractors
+from pullin.basins.mapper import _free_name
 
 
 @pytest.fixture(scope="module")

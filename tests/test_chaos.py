@@ -84,7 +84,20 @@ def test_max_gap_is_the_three_distance_theorem():
 
 
 def test_ladder_resonances_and_megno_helpers():
-    assert ladder(5000).tolist() == [200, 250, 300, 400, 500, 700, 1000, 1400, 2000, 2800, 4000, 5000]
+    assert ladder(5000).tolist() == [
+        200,
+        250,
+        300,
+        400,
+        500,
+        700,
+        1000,
+        1400,
+        2000,
+        2800,
+        4000,
+        5000,
+    ]
     assert ladder(1000)[-1] == 1000 and ladder(101).tolist() == [100] and ladder(3000)[-2] == 2000
     assert resonance_q(np.array([2 / 3, 13 / 22 + 1e-4, GOLDEN]), 8.0).tolist() == [3, 0, 0]
     assert resonance_q(13 / 22 + 1e-7, 6.0) == 22
@@ -125,7 +138,7 @@ def test_classify_trajectories_are_scans_bit_for_bit(p13, grid16, labelled):
     for name in ("fate", "exit_period", "amplitude", "x", "v"):
         assert_array_equal(getattr(labelled, name), getattr(s, name), err_msg=name)
     assert labelled.label.shape == grid16[0].shape
-    assert labelled.checkpoint_labels.shape == grid16[0].shape + (labelled.horizons.size,)
+    assert labelled.checkpoint_labels.shape == (*grid16[0].shape, labelled.horizons.size)
     counts = labelled.counts()
     assert counts["REGULAR"] > 50 and counts["PULL_IN"] > 30 and sum(counts.values()) == 256
     bounded = labelled.fate == Fate.BOUNDED

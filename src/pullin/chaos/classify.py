@@ -260,7 +260,7 @@ def classify(
     for f, c in ((Fate.PULL_IN, Chaos.PULL_IN), (Fate.ESCAPED, Chaos.ESCAPED)):
         lab[(fate[:, None] == f) & ~bounded] = c
     shape = starts.shape
-    grid = shape + (nh,)
+    grid = (*shape, nh)
     return ChaosResult(
         params,
         periods,

@@ -76,8 +76,17 @@ class RegularStops:
         return work(r.fate, r.exit_period, r.periods) / max(1, r.work_periods)
 
 
-def criteria(digits, spread, lock_q, persist, gap=0.0, island_spread=None, island_trend=False,
-             trend=False, gap_uncertainty=3.0) -> np.ndarray:
+def criteria(
+    digits,
+    spread,
+    lock_q,
+    persist,
+    gap=0.0,
+    island_spread=None,
+    island_trend=False,
+    trend=False,
+    gap_uncertainty=3.0,
+) -> np.ndarray:
     """The stop rule as the kernel's array (``kernels.may_stop``)."""
     q_lo, q_hi = lock_q if lock_q is not None else (10**9, 0)
     return np.array([
@@ -185,7 +194,7 @@ def scan_until_regular(
         result,
         stop.reshape(shape),
         *(info[:, o].reshape(shape) for o in range(3)),
-        info[:, 3:].reshape(shape + (4,)),
+        info[:, 3:].reshape((*shape, 4)),
         hz,
     )
 

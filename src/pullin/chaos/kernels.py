@@ -265,11 +265,10 @@ def early_kernel(
     the WB sums (acc (n, H, 4)) and the largest |x| of each quarter of each checkpoint's
     horizon (qmax (n, H, 4)). At a checkpoint a start stops (stop[i] = that period, fate
     BOUNDED, x, v its section state there) when min(dig_x, dig_rot) > crit[0] there and at the
-    previous checkpoints that the bits of crit[7] ask for (bit 0 this one, bit 1 the previous, ...:
-    the per-start ``history`` of the test holds the same bits), every quarter's max |x| is within crit[1] of the max so far,
-    its rotation number is not locked to a p/q with crit[2] <= q <= crit[3] (tolerance max(crit[4]
-    10^-dig_rot, crit[5])) and the horizon is >= crit[6]. info[i]: digits, rotation number,
-    quarter spread and the four quarter maxima at the stop."""
+    previous checkpoints that the bits of crit[7] ask for (bit 0 this one, bit 1 the previous,
+    ...; ``history`` holds each start's bits), the horizon is >= crit[6] and ``may_stop``
+    agrees. info[i]: digits, rotation number, quarter spread and the four quarter maxima at
+    the stop."""
     dig_min = crit[0]
     n_min = crit[6]
     mask = np.int64(crit[7])
@@ -321,7 +320,9 @@ def early_kernel(
                 if per > 2 * mm:
                     continue
                 q2 = 2 * (per - 1)
-                qi = (1 if q2 >= mm else 0) + (1 if q2 >= 2 * mm else 0) + (1 if q2 >= 3 * mm else 0)
+                qi = (
+                    (1 if q2 >= mm else 0) + (1 if q2 >= 2 * mm else 0) + (1 if q2 >= 3 * mm else 0)
+                )
                 row = ql[jj, qi]
                 for j in range(m):
                     row[j] = max(row[j], pml[j])

@@ -96,8 +96,14 @@ def standard_indicators(q0: float, p0: float, k: float, half: int, u=(1.0, 0.3))
     )
 
 
-def circle_start(k: float, rotation: float = GOLDEN, lo: float = 4.0, hi: float = 4.3,
-                 half: int = 10_000, iterations: int = 45) -> float:
+def circle_start(
+    k: float,
+    rotation: float = GOLDEN,
+    lo: float = 4.0,
+    hi: float = 4.3,
+    half: int = 10_000,
+    iterations: int = 45,
+) -> float:
     """The p0 on the symmetry line q = 0 whose orbit has the WB rotation number ``rotation``,
     by bisection (the twist makes the rotation number increase with p along the line). Where
     the circle exists (k < GREENE_K for the golden mean) the start lies on it; past its break
