@@ -229,8 +229,8 @@ for n in (3, 4):
     (orbit,) = families[cfg.study_omega, n]
     start = critical_damping(section4(cfg.study_omega), n, orbit.points[0], steps_per_period=N)
     for stop in cfg.fold_range:
-        omegas, folds = fold_curve(start, stop, step=step)
-        table += [(n, w, fd.value, *fd.point) for w, fd in zip(omegas, folds, strict=True)]
+        curve = fold_curve(start, stop, step=step)
+        table += [(n, w, fd.value, *fd.point) for w, fd in zip(curve.omegas, curve.folds, strict=True)]
 table = np.unique(np.array(table), axis=0)  # omega = study_omega is in both directions
 for n in (3, 4):
     sel = table[:, 0] == n

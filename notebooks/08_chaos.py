@@ -53,7 +53,7 @@ periods: int = 1000  # the horizon (last checkpoint) at omega
 omegas: list[float] = [1.2, 1.25, 1.3, 1.35]  # Fig. 2's forcing frequencies
 omegas_grid: int = 24  # initial conditions per axis at each of the omegas
 omegas_periods: int = 500  # the horizon at each of the omegas
-line_starts: int = 200  # starts on v0 = 0 across x_range for the rotation profile
+line_starts: int = 200  # starts on the line v0 0 across x_range (the rotation profile)
 chain_periods: list[int] = [3, 5, 7, 8, 11]  # island chains nT to check the plateaus against
 standard_grid: int = 12  # starts per axis on the standard map's torus
 standard_half: int = 10000  # half the iterates of each standard-map orbit
@@ -68,19 +68,16 @@ import numpy as np
 
 from pullin import Params, central_orbit, scan, symmetric_orbits
 from pullin.cache import cached_result
-from pullin.chaos import Chaos, circle_start, classify, scan_until_regular, standard_indicators
+from pullin.chaos import classify, scan_until_regular
+from pullin.chaos.summary import FRACTION_COLUMNS, chain_check, fractions_table, standard_checks
 from pullin.paper import figures_chaos as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.paper.plotting import apply_style
 
-cfg = check_parameters(
-    globals(),
-    ranges={
-        "omegas_grid": (2, 4000), "omegas_periods": (4, 10**6), "line_starts": (2, 10**5),
-        "chain_periods": (1, 60), "standard_grid": (2, 200), "standard_half": (10, 10**6),
-        "early_grid": (2, 4000), "early_periods": (4, 10**6),
-    },
-)  # fmt: skip
+counts = ("omegas_grid", "line_starts", "standard_grid", "early_grid")
+horizons = ("omegas_periods", "standard_half", "early_periods")
+ranges = dict.fromkeys(counts, (2, 4000)) | dict.fromkeys(horizons, (10, 10**6))
+cfg = check_parameters(globals(), ranges=ranges | {"chain_periods": (1, 60)})
 apply_style()
 out = Outputs(
     cfg.figure_dir,
@@ -97,8 +94,7 @@ def section4(om):
 
 def labelled(om, n, periods):
     """``classify`` of an n x n grid of the domain at omega = om (cached on disk)."""
-    p = section4(om)
-    xs, vs = np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n)
+    p, xs, vs = section4(om), np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n)
     X, V = np.meshgrid(xs, vs)
     inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N}
     compute = lambda: classify(p, X, V, periods, steps_per_period=N, progress=True)  # noqa: E731
@@ -106,7 +102,10 @@ def labelled(om, n, periods):
 
 
 # %% [markdown]
-# ## The label map at omega = 1.3 and the bracket
+# ## The label maps and the bracket
+#
+# Each map is cached on disk under its parameters and the code version; the bracket table has
+# one row per map and checkpoint (`bounded` is the finite-horizon bounded fraction).
 
 # %%
 p = section4(cfg.omega)
@@ -114,78 +113,39 @@ with cfg.requires("the central T orbit inside the domain"):
     T = central_orbit(p, steps_per_period=N)
 xs, vs, main = labelled(cfg.omega, cfg.grid, cfg.periods)
 cfg.premise(np.mean(main.fate == 0) > 0, "every start of the grid pulls in or escapes")
-print("counts at the horizon:", main.counts())
-chains = {
-    n: symmetric_orbits(p, n, tuple(cfg.x_range), steps_per_period=N) for n in cfg.chain_periods
-}
-elliptic = [o for found in chains.values() for o in found if o.stable]
+print("labels at the horizon:", main.counts())
+chains = [symmetric_orbits(p, n, tuple(cfg.x_range), steps_per_period=N) for n in cfg.chain_periods]
+elliptic = [o for found in chains for o in found if o.stable]
 title = rf"$\omega$ = {cfg.omega}, c = 0, {cfg.grid}$^2$ ICs, labels at {main.horizons[-1]} periods"
-out.figure(figures.chaos_map(xs, vs, main, elliptic, title), "chaos_map")
+out.figure(figures.chaos_map(xs, vs, main, elliptic, title + " (white: pull-in)"), "chaos_map")
 maps = {om: labelled(om, cfg.omegas_grid, cfg.omegas_periods) for om in cfg.omegas}
-rows = {k: [] for k in ("omega", "grid", "horizon", *[c.name.lower() for c in Chaos], "bounded")}
-for om, n, res in [(cfg.omega, cfg.grid, main)] + [
-    (om, cfg.omegas_grid, m[2]) for om, m in maps.items()
-]:
-    for key, values in {
-        "omega": [om] * res.horizons.size,
-        "grid": [n] * res.horizons.size,
-        **res.bracket(),
-    }.items():
-        rows[key].extend(np.asarray(values).tolist())
-table = {k: np.asarray(v) for k, v in rows.items()}
-out.table(
-    "chaos_fractions",
-    {
-        k: table[k]
-        for k in (
-            "omega",
-            "horizon",
-            "regular",
-            "chaotic",
-            "pull_in",
-            "escaped",
-            "bounded",
-            "undecided",
-            "grid",
-        )
-    },
+table = fractions_table(
+    {(cfg.omega, cfg.grid): main} | {(om, cfg.omegas_grid): m[2] for om, m in maps.items()}
 )
+out.table("chaos_fractions", {k: table[k] for k in (*FRACTION_COLUMNS, "undecided", "grid")})
 for h in main.horizons[[0, -1]]:
-    print(
-        f"omega {cfg.omega}, N = {h}: regular {main.fractions(h)['REGULAR']:.4f} <= bounded forever <= bounded at N {main.bounded_at(h).mean():.4f}"
-    )
-suptitle = (
-    f"c = 0, {cfg.omegas_grid}$^2$ ICs, labels at {cfg.omegas_periods} periods (white: pull-in)"
-)
-out.figure(figures.chaos_maps(maps, suptitle), "chaos_map_omegas")
+    regular, bounded = main.fractions(h)["REGULAR"], main.bounded_at(h).mean()
+    print(f"N = {h}: regular {regular:.4f} <= bounded forever <= bounded at N {bounded:.4f}")
+suptitle = f"c = 0, {cfg.omegas_grid}$^2$ ICs, labels at {cfg.omegas_periods} periods"
+out.figure(figures.chaos_maps(maps, suptitle + " (white: pull-in)"), "chaos_map_omegas")
 out.figure(figures.chaos_bracket(table, cfg.omega), "chaos_bracket")
 
 # %% [markdown]
 # ## The rotation number: its plateaus are the island chains
 #
 # A start in an island of an nT chain turns about the T point at exactly m/n turns per period.
-# The orbit finder's elliptic nT orbits (their own rotation measured the same way) must sit on
-# the plateaus of the profile along v(0) = 0.
+# The orbit finder's elliptic nT orbits (their rotation measured the same way) must turn m/n
+# times, and REGULAR starts of the profile along v(0) = 0 must lock to the same m/n.
 
 # %%
 line_x = np.linspace(*cfg.x_range, cfg.line_starts)
 line = classify(p, line_x, 0.0 * line_x, cfg.periods, steps_per_period=N, progress=False)
-keys = ("period", "x", "v", "rotation", "line_starts_locked", "plateau_x_min", "plateau_x_max")
-found, rows = {}, {k: [] for k in keys}
-for o in elliptic:
-    n = o.period
-    rho = classify(
-        p, *o.points.T, 40 * n, horizons=[40 * n], steps_per_period=N, center=main.center
-    ).rotation
-    m = round(float(rho[0]) * n)
-    cfg.premise(np.allclose(rho, m / n, atol=1e-9), f"the {n}T orbit turns {rho}, not m/{n}")
-    locked = (line.label == Chaos.REGULAR) & (np.abs(line.rotation - m / n) < 1e-7)
-    span = (line_x[locked].min(), line_x[locked].max()) if locked.any() else (np.nan, np.nan)
-    for key, value in zip(keys, (n, *o.on_axis(), m / n, locked.sum(), *span), strict=True):
-        rows[key].append(float(value))
-    found.setdefault(n, (m / n, []))[1].append(o)
+rows, found = chain_check(p, elliptic, line_x, line, N)
 out.table("chaos_chains", rows)
-print(dict(zip(rows["period"], rows["line_starts_locked"], strict=True)), "line starts locked")
+print(
+    dict(zip(rows["period"], rows["rotation"], strict=True)), "locked:", rows["line_starts_locked"]
+)
+cfg.premise((rows["rotation_error"] < 1e-9).all(), f"a chain does not turn m/n times: {rows}")
 out.figure(figures.rotation_map(xs, vs, main, line_x, line, found), "chaos_rotation")
 
 # %% [markdown]
@@ -196,35 +156,15 @@ out.figure(figures.rotation_map(xs, vs, main, line_x, line, found), "chaos_rotat
 # regular below Greene's k_c = 0.971635 and gone above it.
 
 # %%
-g = (np.arange(cfg.standard_grid) + 0.5) / cfg.standard_grid * 2 * np.pi
-Q, P = (a.ravel() for a in np.meshgrid(g, g))
-grids = {
-    k: (
-        Q,
-        P,
-        np.array([standard_indicators(a, b, k, cfg.standard_half).digits for a, b in zip(Q, P)]),
-    )
-    for k in (0.5, 1.5)
-}
-ks = [0.5, 0.8, 0.9, 0.95, 0.97, 1.0, 1.05, 1.2]
-golden = [
-    standard_indicators(0.0, circle_start(k, half=cfg.standard_half), k, cfg.standard_half)
-    for k in ks
-]
-std = {
-    "k": ks,
-    "digits": [r.digits for r in golden],
-    "megno": [r.megno for r in golden],
-    "rotation": [r.rotation for r in golden],
-}
+grids, std = standard_checks(cfg.standard_grid, cfg.standard_half)
 out.table("chaos_standard", std)
-print("torus grid above 10 digits:", {k: float(np.mean(d > 10)) for k, (_, _, d) in grids.items()})
+print("above 10 digits:", {k: float(np.mean(d > 10)) for k, (_, _, d) in grids.items()})
 out.figure(figures.standard_validation(grids, std), "chaos_standard")
 
 # %% [markdown]
 # ## Early termination: the scan that stops regular starts
 #
-# A start stopped as regular keeps the fate BOUNDED and the amplitude so far; the picture must
+# A start stopped as regular keeps the fate BOUNDED and the amplitude so far: the picture must
 # be the full scan's (every stopped start bounded at the horizon, amplitudes within 1e-3).
 
 # %%
@@ -238,17 +178,18 @@ early = scan_until_regular(p, X, V, cfg.early_periods, steps_per_period=N, progr
 seconds = (middle - started, time.perf_counter() - middle)
 st = early.stopped
 worst = float(np.abs(early.result.amplitude - full.amplitude)[st].max()) if st.any() else 0.0
-check = {"grid": [cfg.early_grid], "periods": [cfg.early_periods], "stopped": [int(st.sum())],
-         "period_ratio": [early.saving],
-         "worst_amplitude_difference": [worst], "fates_changed": [int(np.sum(early.result.fate != full.fate))]}  # fmt: skip
-out.table("chaos_early_termination", check)
+changed = int(np.sum(early.result.fate != full.fate))
+out.table(
+    "chaos_early_termination",
+    {"grid": [cfg.early_grid], "periods": [cfg.early_periods], "stopped": [int(st.sum())],
+     "period_ratio": [early.saving], "worst_amplitude_difference": [worst],
+     "fates_changed": [changed]},
+)  # fmt: skip
 print(
-    check,
-    f"wall: scan {seconds[0]:.1f} s, early {seconds[1]:.1f} s ({seconds[0] / seconds[1]:.2f}x)",
+    f"{st.sum()} stopped, {early.saving:.2f}x fewer periods, worst {worst:.1e}, {changed} changed"
 )
-cfg.premise(
-    check["fates_changed"][0] == 0 and worst < 1e-3, "early termination changed the picture"
-)
+print(f"wall: scan {seconds[0]:.1f} s, early {seconds[1]:.1f} s ({seconds[0] / seconds[1]:.2f}x)")
+cfg.premise(changed == 0 and worst < 1e-3, "early termination changed the picture")
 
 # %%
 manifest = out.finish()

@@ -49,7 +49,7 @@ def check_scan(c: float) -> None:
     same_scan(cpu, gpu)
     assert (cpu.fate == Fate.PULL_IN).sum() >= 5 and (cpu.fate == Fate.BOUNDED).sum() >= 5
     chunked = {
-        b: run_ensemble(p, X, V, 20, steps_per_period=32, chunk=7, backend=b)[0]
+        b: run_ensemble(p, X, V, 20, steps_per_period=32, chunk=7, backend=b)
         for b in ("cpu", "cuda")
     }
     same_scan(chunked["cpu"], chunked["cuda"])
@@ -244,7 +244,8 @@ def check_mapper() -> None:
         np.testing.assert_array_equal(getattr(cpu, name), getattr(gpu, name), err_msg=name)
     assert cpu.work_periods == gpu.work_periods
     assert set(cpu.label.ravel()) == {0, 1, 2, 4}, cpu.label  # T, 3T, PULL_IN, UNSETTLED
-    assert cpu.settle_period[0, 0] > 0  # captured after integrating, not at the start
+    assert cpu.settle_period[0, 0] == 0  # inside the outer capture region at the start
+    assert cpu.settle_period[1, 0] > 0  # a pull-in, found by integrating
 
 
 def check_no_gpu() -> None:
@@ -261,7 +262,8 @@ def check_no_gpu() -> None:
     if cuda.is_available():
         print("a GPU is present: nothing to check")
         sys.exit(SKIP)
-    from pullin.integrate.cuda import NO_GPU, CudaUnavailable
+    from pullin.integrate.cuda import NO_GPU
+    from pullin.integrate.ensemble import CudaUnavailable
 
     for call in (
         lambda: scan(p, 0.1, 0.0, 2, backend="cuda"),

@@ -44,7 +44,10 @@ def test_py_typed_ships():
 
 
 def test_the_errors_a_user_can_catch():
+    """Bad input is a ValueError (or TypeError) naming the parameter; an orbit asked for that
+    cannot be found is OrbitNotFound; a GPU backend that cannot run is CudaUnavailable."""
     assert issubclass(pullin.OrbitNotFound, RuntimeError)
+    assert issubclass(pullin.CudaUnavailable, RuntimeError)
     from pullin.paper.notebook import ParameterError, PremiseError
 
     assert issubclass(ParameterError, ValueError) and issubclass(PremiseError, ParameterError)

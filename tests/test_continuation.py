@@ -120,7 +120,8 @@ def test_fold_curve_follows_the_fold_in_omega_at_its_own_steps(omega13, N):
     128): c* falls towards 0 as omega approaches the 3T orbit's end at 1.3796, every point is a
     fold (P^3(z) = z, a multiplier 1) at the steps it was found with."""
     start = critical_damping(omega13, 3, (-0.23, 0.0), steps_per_period=N)
-    omegas, folds = fold_curve(start, 1.36, step=0.02)
+    curve = fold_curve(start, 1.36, step=0.02)
+    omegas, folds = curve.omegas, curve.folds
     assert omegas[0] == 1.3 and omegas[-1] == pytest.approx(1.36)
     values = np.array([fd.value for fd in folds])
     assert np.all(np.diff(values) < 0) and values[-1] < 0.5 * values[0]

@@ -181,8 +181,8 @@ def test_results_do_not_depend_on_the_chunks(paper, small_grid):
     """The driver's chunks of periods (timed by default) change nothing: one period per call,
     or all at once, give the same bits."""
     xg, vg = small_grid
-    one, _ = run_ensemble(paper, xg, vg, 30, chunk=1)
-    whole, _ = run_ensemble(paper, xg, vg, 30, chunk=30)
+    one = run_ensemble(paper, xg, vg, 30, chunk=1)
+    whole = run_ensemble(paper, xg, vg, 30, chunk=30)
     timed = scan(paper, xg, vg, 30)
     for name in ("fate", "exit_period", "amplitude", "x", "v"):
         assert_array_equal(getattr(one, name), getattr(whole, name))

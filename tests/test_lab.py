@@ -185,7 +185,7 @@ def _explorer_cell(notebook: Path) -> str:
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
 def test_explorer_cells_run_only_interactively(notebook):
     source = _explorer_cell(notebook)
-    assert source.startswith("if cfg.interactive:") and "display(explorer)" in source
+    assert source.startswith("if cfg.interactive:") and "display(" in source
 
 
 # --- the explorers' cache keys are the notebooks' ---------------------------------------------

@@ -25,6 +25,8 @@ section_orbits       orbits of P for section plots (a list of ``Orbit``)
 map_jacobian         P^n and DP^n at one point (a ``MapJacobian``)
 trajectory           the states at every step of one trajectory (a ``Trajectory``)
 run_ensemble         the driver behind them, with a per-chunk hook (``EnsembleState``)
+                     backend="cuda" runs scan and the basin mapper on an NVIDIA GPU (extra
+                     ``[gpu]``); ``CudaUnavailable`` says what is missing where it cannot
 
 Periodic orbits (``pullin.orbits``)
 ===================================
@@ -67,6 +69,7 @@ from .bounds import (
 )
 from .fates import Fate, FateRule, fate_rule
 from .integrate import (
+    CudaUnavailable,
     EnsembleState,
     MapJacobian,
     Orbit,
@@ -104,6 +107,7 @@ __all__ = [
     "AttractorMapper",
     "BasinResult",
     "Branch",
+    "CudaUnavailable",
     "DampingThreshold",
     "DimensionalParams",
     "EnsembleState",

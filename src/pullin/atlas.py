@@ -91,6 +91,7 @@ def safety_atlas(
     dask tasks: on the scheduler at ``scheduler_address``, or on a LocalCluster of
     ``n_workers`` single-threaded worker processes started (and closed) here. Each task's
     scan uses numba's threads (``threads_per_task``, default all cores of its machine).
+
     Parameters
     ----------
     spec : AtlasSpec

@@ -44,6 +44,7 @@ def theorem_2_1(h: Callable[[np.ndarray], np.ndarray], V_m: float, V_M: float) -
     """Theorem 2.1 for x'' + C x' + h(x) = V(t)^2/(1 - x)^2 with V_m = min|V|, V_M = max|V|:
     a periodic solution exists if h(x) = V_M^2/(1-x)^2 has a root in [0, 1); none exists if
     h(x) = V_m^2/(1-x)^2 has no root in (-inf, 1) while h has one there.
+
     Parameters
     ----------
     h : callable
@@ -77,6 +78,7 @@ def a_alpha(alpha: float) -> float:
 
     Evaluated as 4 (1 - a)^2 (5 - 2a + mu) / ((2a + 3 + mu)(mu + 3 - 6a)^2) for a < 1 (the same
     expression with the cancellations of eq. 3.3 removed), so that a -> 0 gives 4/27.
+
     Parameters
     ----------
     alpha : float
@@ -135,6 +137,7 @@ def sknw19_lambda_squared(alpha: float) -> float:
     turning point iff lambda^2 <= max q, q(x) = (x/2 - alpha x^2/3)(1 - x), the maximum being at
     x* = 1/(b + sqrt(b^2 - 2 alpha)), b = 1 + 2 alpha/3. The paper's printed closed form equals
     it (tests); a -> 0 gives 1/8.
+
     Parameters
     ----------
     alpha : float
@@ -155,6 +158,7 @@ def sknw19_lambda_squared(alpha: float) -> float:
 def pull_in_sufficient_lambda(alpha: float, delta: float) -> float:
     """The pull-in lemma (section 3.2): lambda > sqrt(1 + alpha)/(1 - delta) forces pull-in
     from x(0) >= 0, x'(0) >= 0. It needs |delta| < 1.
+
     Parameters
     ----------
     alpha : float
@@ -190,6 +194,7 @@ def free_period(alpha: float, lam: float, nodes: int = 64) -> float:
     (q(x_max) - q(x)) / (x_max - x), is smooth: Gauss-Legendre with ``nodes`` nodes.
     Needs lambda^2 < sknw19_lambda_squared(alpha) (otherwise the plate pulls in); -> 2 pi as
     lambda -> 0.
+
     Parameters
     ----------
     alpha : float
@@ -226,6 +231,7 @@ def free_period(alpha: float, lam: float, nodes: int = 64) -> float:
 def upper_amplitude_bound(alpha: float, V_m: float) -> float:
     """Lemma 3.2 (eq. ine:2): a periodic solution with max x >= 0 has
     max x <= min(1/alpha, 1 - 2 V_m sqrt(alpha)); otherwise max x <= -1/alpha (eq. ine:1).
+
     Parameters
     ----------
     alpha : float
@@ -256,6 +262,7 @@ def range_bound(
     (T/(2c)) min{(alpha V_M/(alpha - 1))^2 [alpha > 1 only], (V_M/V_m)^2/(4 alpha)}. The
     printed eq. (ine:4) has sqrt(T)/(2c) and keeps the alpha/(alpha - 1) term for alpha < 1,
     where x <= 1/alpha bounds nothing; ``printed=True`` returns the printed expression.
+
     Parameters
     ----------
     alpha : float
@@ -304,6 +311,7 @@ def findings(params: Params, x0: float = 0.0, v0: float = 0.0) -> list[Finding]:
     """Each analytic result of sections 2-3 applied to ``params`` and the initial condition
     (x0, v0): Theorem 2.1, Theorem 3.1, SKNW19, the pull-in lemma, the lemma T >= pi, Lemma 3.2
     and Lemma 3.3 (corrected; see ``range_bound``). The bounds explorer shows this list.
+
     Parameters
     ----------
     params : Params

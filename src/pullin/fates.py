@@ -132,6 +132,7 @@ def fate_rule(
     check (it stays a proof: the velocity certificate then applies, with a = max h on
     [pull_in_x, 1], unless the trap of V_m > 0 lies below it); ``escape_x`` (< 0) moves the
     escape check, which must stay inside the proved trap.
+
     Parameters
     ----------
     params : Params

@@ -64,6 +64,7 @@ def gim(
     mask: np.ndarray, xs: ArrayLike, vs: ArrayLike, reference_area: float | None = None
 ) -> float:
     """Safe area (cells x cell area) over ``reference_area`` (default: the grid's area).
+
     Parameters
     ----------
     mask : (len(vs), len(xs)) bool array
@@ -92,6 +93,7 @@ def integrity_factor(
     """Radius of the largest disc inside the safe basin over ``reference_radius`` (none: the
     raw radius in phase-space units): the largest distance of a safe cell centre to an unsafe
     one, exact on the grid and within one cell spacing of the continuum value.
+
     Parameters
     ----------
     mask : (len(vs), len(xs)) bool array
@@ -125,6 +127,7 @@ def lim(
     """Radius of the largest disc centred on ``attractor`` (x, v) inside the basin ``mask``
     (the distance from the attractor's cell to the nearest cell outside the basin); 0 if the
     attractor's cell is not in the basin.
+
     Parameters
     ----------
     mask : (len(vs), len(xs)) bool array

@@ -31,6 +31,7 @@ def fates_from_rest(
     params: Iterable[Params], periods: int, *, steps_per_period: int = DEFAULT_STEPS_PER_PERIOD
 ) -> RestFates:
     """The trajectory from rest for each Params, over ``periods`` periods (``RestFates``).
+
     Parameters
     ----------
     params : iterable of Params
@@ -75,6 +76,7 @@ def pull_in_voltage(
     it and the bounded voltage before it refines it to ``rtol``. Returns inf when no voltage
     up to lam_max pulls in. (Where pull-in is not monotone in lambda the grid spacing bounds
     what is resolved; the operational diagrams show the full fate map.)
+
     Parameters
     ----------
     alpha, delta, omega, c : float

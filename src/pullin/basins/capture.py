@@ -60,6 +60,7 @@ def _adapted_basis(jac: np.ndarray) -> np.ndarray:
 def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attractor:
     """Build the capture ellipses of a stable orbit (raises ValueError if it is not stable or
     no radius down to 1e-7 passes the contraction check).
+
     Parameters
     ----------
     name : str
@@ -145,7 +146,7 @@ def _outer_region(orbit: PeriodicOrbit, centres, bases, inverse, r: float) -> tu
             state.fate[alive[inside]] = FIRST_ATTRACTOR  # done with it
 
         try:
-            res, _ = run_ensemble(
+            res = run_ensemble(
                 params,
                 starts[:, 0],
                 starts[:, 1],

@@ -119,7 +119,7 @@ def _label(
             settle[hit] = state.done
             alive = alive[~inside]
 
-    res, _ = run_ensemble(
+    res = run_ensemble(
         params,
         x0,
         v0,
@@ -164,6 +164,7 @@ def _label(
 @dataclass
 class AttractorMapper:
     """The basin mapper of one parameter set (Attractors.jl's ``AttractorMapper``).
+
 
     Parameters
     ----------

@@ -85,6 +85,7 @@ def weighted_birkhoff_digits(values) -> WBDigits:
     with M; on a chaotic orbit they stall at a few. Works for any observable of any map: the
     values are all it needs.
 
+
     Parameters
     ----------
     values : array_like

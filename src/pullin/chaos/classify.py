@@ -199,6 +199,7 @@ def classify(
 ) -> ChaosResult:
     """Label every start REGULAR, CHAOTIC, PULL_IN, ESCAPED or UNDECIDED at each checkpoint.
 
+
     Parameters
     ----------
     params : Params

@@ -125,6 +125,7 @@ def scan_until_regular(
 ) -> RegularStops:
     """``scan`` that stops each start once it is regular at a checkpoint (module docstring).
 
+
     Parameters
     ----------
     params : Params

@@ -30,7 +30,7 @@ def fractions_table(results: dict[tuple[float, int], ChaosResult]) -> dict[str, 
 
 def chain_check(params: Params, orbits, line_x, line: ChaosResult, steps_per_period: int):
     """For each (elliptic) periodic orbit of ``orbits``: its rotation number about the T point
-    (``classify`` of its own points over 40 n periods: m/n, to 1e-9 for a true nT orbit) and the
+    (``classify`` of its own points over 200 n periods: m/n, to ~1e-14 for a true nT orbit) and the
     REGULAR starts of the profile (``line`` from the starts ``line_x``) locked to m/n, with the
     x-range they span. Returns the table's columns and {n: (m/n, [orbits])}."""
     keys = ("period", "x", "v", "rotation", "rotation_error", "line_starts_locked")
@@ -39,14 +39,16 @@ def chain_check(params: Params, orbits, line_x, line: ChaosResult, steps_per_per
     for o in orbits:
         n = o.period
         rho = classify(
-            params, *o.points.T, 40 * n, horizons=[40 * n], steps_per_period=steps_per_period,
+            params, *o.points.T, 200 * n, horizons=[200 * n], steps_per_period=steps_per_period,
             center=line.center, progress=False,
         ).rotation  # fmt: skip
         m = round(float(np.mean(rho)) * n)
         locked = (line.label == Chaos.REGULAR) & (np.abs(line.rotation - m / n) < LOCKED)
         span = (line_x[locked].min(), line_x[locked].max()) if locked.any() else (np.nan, np.nan)
         error = float(np.max(np.abs(rho - m / n)))
-        for key, value in zip(rows, (n, *o.on_axis(), m / n, error, locked.sum(), *span), strict=True):
+        for key, value in zip(
+            rows, (n, *o.on_axis(), m / n, error, locked.sum(), *span), strict=True
+        ):
             rows[key].append(float(value))
         chains.setdefault(n, (m / n, []))[1].append(o)
     return {k: np.asarray(v) for k, v in rows.items()}, chains
@@ -59,10 +61,10 @@ def standard_checks(grid: int, half: int, ks=(0.5, 0.8, 0.9, 0.95, 0.97, 1.0, 1.
     rotation, rotation_error)."""
     g = (np.arange(grid) + 0.5) / grid * 2 * np.pi
     Q, P = (a.ravel() for a in np.meshgrid(g, g))
-    grids = {
-        k: (Q, P, np.array([standard_indicators(a, b, k, half).digits for a, b in zip(Q, P, strict=True)]))
-        for k in (0.5, 1.5)
-    }  # fmt: skip
+    grids = {}
+    for k in (0.5, 1.5):
+        digits = [standard_indicators(a, b, k, half).digits for a, b in zip(Q, P, strict=True)]
+        grids[k] = (Q, P, np.array(digits))
     golden = [standard_indicators(0.0, circle_start(k, half=half), k, half) for k in ks]
     table = {
         "k": np.asarray(ks, dtype=float),

@@ -8,6 +8,7 @@ trajectory at a time, ``map_jacobian`` and ``trajectory``.
 
 from .ensemble import (
     ChunkHook,
+    CudaUnavailable,
     EnsembleState,
     Orbit,
     ScanResult,
@@ -32,6 +33,7 @@ __all__ = [
     "SCHEMES",
     "SCHEME_ORDER",
     "ChunkHook",
+    "CudaUnavailable",
     "EnsembleState",
     "MapJacobian",
     "Orbit",

@@ -40,6 +40,7 @@ from numba import float64
 
 from ..fates import fate_code
 from ..model import force
+from .ensemble import CudaUnavailable
 from .kernels import TILE
 
 try:  # the simulator finds the kernels' ``cuda`` among their globals: a module-level import
@@ -72,10 +73,6 @@ NO_RECORD = (
     "record (every section state, as section_orbits asks) is not supported on backend='cuda': "
     "use backend='cpu'"
 )
-
-
-class CudaUnavailable(RuntimeError):
-    """backend='cuda' was asked for where numba-cuda or a GPU (or the simulator) is missing."""
 
 
 def simulated() -> bool:

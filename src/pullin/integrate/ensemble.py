@@ -36,7 +36,8 @@ class ScanResult:
     max(1, its largest swing to negative x); an ESCAPED one has the |x| at which its escape was
     proved (it grows without bound after). x, v: the last section state, at t = periods T for
     BOUNDED, else at (exit_period - 1) T. ``rule`` is the fate rule used; ``work_periods`` the
-    trajectory-periods integrated.
+    trajectory-periods integrated; ``sections`` (n, periods + 1, 2), only when recorded
+    (``run_ensemble(record=True)``), every section state (rows after a fate are unset).
     """
 
     params: Params
@@ -50,6 +51,7 @@ class ScanResult:
     x: np.ndarray
     v: np.ndarray
     work_periods: int
+    sections: np.ndarray | None = None
 
     def fraction(self, fate: Fate) -> float:
         """Fraction of the initial conditions with this fate."""
@@ -112,6 +114,11 @@ def initial_conditions(x0, v0) -> tuple[np.ndarray, np.ndarray]:
     return x0, v0
 
 
+class CudaUnavailable(RuntimeError):
+    """backend='cuda' was asked for where numba-cuda or a GPU (or the simulator) is missing:
+    the message says what is missing and how to get it."""
+
+
 def ensemble_engine(backend: str = "cpu", record: bool = False) -> Callable[..., None]:
     """The kernel of ``backend``, with ``kernels.ensemble_kernel``'s arguments: that kernel for
     "cpu"; for "cuda" ``cuda.cuda_ensemble`` (numba.cuda is imported only then), once it is
@@ -141,15 +148,16 @@ def run_ensemble(
     hook: ChunkHook | None = None,
     desc: str = "scan",
     backend: str = "cpu",
-) -> tuple[ScanResult, np.ndarray | None]:
+) -> ScanResult:
     """The ensemble loop behind ``scan``, ``section_orbits`` and the basin mapper.
 
     Integrates in chunks of periods: ``chunk`` periods if given, else as many as take about
     CALL_SECONDS of wall time (measured on the previous chunk), so that an interrupt lands
     within a second and the progress bar moves; the results do not depend on the chunks.
     ``hook(state)`` (``EnsembleState``), if given, runs before the first chunk and after each.
-    With ``record`` the section states of every trajectory come back as an (n, periods + 1, 2)
-    array (rows after a trajectory's fate are left unset); else None.
+    With ``record`` the section states of every trajectory come back in ``sections``, an (n,
+    periods + 1, 2) array (rows after a trajectory's fate are left unset).
+
     Parameters
     ----------
     params : Params
@@ -173,8 +181,8 @@ def run_ensemble(
 
     Returns
     -------
-    (ScanResult, ndarray or None)
-        The result and, with ``record``, the section states.
+    ScanResult
+        The result; with ``record``, its ``sections`` hold every section state.
     """
     kernel = ensemble_engine(backend, record)
     if not isinstance(params, Params):
@@ -254,8 +262,9 @@ def run_ensemble(
         x.reshape(shape),
         v.reshape(shape),
         int(lane_periods),
+        sections if record else None,
     )
-    return result, (sections if record else None)
+    return result
 
 
 def scan(
@@ -272,6 +281,7 @@ def scan(
     backend: str = "cpu",
 ) -> ScanResult:
     """Integrate every initial condition over ``periods`` forcing periods, in parallel.
+
 
     Parameters
     ----------
@@ -299,7 +309,7 @@ def scan(
     ScanResult
         Each start's fate, exit period, amplitude and last section state.
     """
-    result, _ = run_ensemble(
+    return run_ensemble(
         params,
         x0,
         v0,
@@ -311,21 +321,22 @@ def scan(
         progress=progress,
         backend=backend,
     )
-    return result
 
 
-def stroboscopic_map(params: Params, x, v, n: int = 1, **options) -> ScanResult:
-    """P^n on arrays of points: ``scan(params, x, v, n, **options)``; its ``x``, ``v`` are the
-    images, and starts that pull in or escape before t = nT keep their last section state with
-    the ``fate`` that says so.
+def stroboscopic_map(params: Params, x0, v0, periods: int = 1, **options) -> ScanResult:
+    """P^n (n = ``periods``) on arrays of points: ``scan(params, x0, v0, periods, **options)``;
+    its ``x``, ``v`` are the images, and starts that pull in or escape before t = nT keep their
+    last section state with the ``fate`` that says so.
+
+
     Parameters
     ----------
     params : Params
         The model.
-    x, v : array_like
+    x0, v0 : array_like
         The points.
-    n : int
-        Periods.
+    periods : int
+        n, the power of the stroboscopic map.
     **options
         Those of ``scan``.
 
@@ -334,7 +345,7 @@ def stroboscopic_map(params: Params, x, v, n: int = 1, **options) -> ScanResult:
     ScanResult
         ``x``, ``v``: the images; ``fate``.
     """
-    return scan(params, x, v, n, **options)
+    return scan(params, x0, v0, periods, **options)
 
 
 @dataclass(frozen=True)
@@ -350,6 +361,7 @@ class Orbit:
 def section_orbits(params: Params, x0, v0, periods: int, **options) -> list[Orbit]:
     """Orbits of P from a handful of initial conditions (1-d arrays), for section plots.
     ``options`` are those of ``scan``.
+
     Parameters
     ----------
     params : Params
@@ -370,7 +382,8 @@ def section_orbits(params: Params, x0, v0, periods: int, **options) -> list[Orbi
     v0 = np.atleast_1d(np.asarray(v0, dtype=float))
     if x0.ndim != 1 or v0.ndim != 1:
         raise ValueError("section_orbits takes 1-d arrays x0 and v0")
-    res, sections = run_ensemble(params, x0, v0, periods, record=True, **options)
+    res = run_ensemble(params, x0, v0, periods, record=True, **options)
+    sections = res.sections
     orbits = []
     for i in range(sections.shape[0]):
         fate = Fate(int(res.fate.flat[i]))

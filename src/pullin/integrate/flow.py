@@ -17,10 +17,10 @@ from .schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, Tables, check_int
 @dataclass(frozen=True)
 class MapJacobian:
     """P^n at a point and its Jacobian: ``image`` = (x_n, v_n), ``jacobian`` = DP^n (2 x 2,
-    the tangent map of the same splitting), after ``n`` periods of ``params``."""
+    the tangent map of the same splitting), after n = ``periods`` periods of ``params``."""
 
     params: Params
-    n: int
+    periods: int
     image: np.ndarray
     jacobian: np.ndarray
     steps_per_period: int
@@ -44,23 +44,25 @@ def _model(params: Params) -> tuple[float, float]:
 
 def map_jacobian(
     params: Params,
-    x: float,
-    v: float,
-    n: int = 1,
+    x0: float,
+    v0: float,
+    periods: int = 1,
     *,
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
     scheme: str = DEFAULT_SCHEME,
     rule: FateRule | None = None,
 ) -> MapJacobian:
-    """P^n(x, v) and the Jacobian DP^n from the variational equations of the same scheme.
+    """P^n(x0, v0) and the Jacobian DP^n (n = ``periods``) from the variational equations of
+    the same scheme.
+
 
     Parameters
     ----------
     params : Params
-    x, v : float
+    x0, v0 : float
         The point.
-    n : int
-        Periods.
+    periods : int
+        n, the power of the stroboscopic map.
     steps_per_period, scheme
         The discretisation (as for ``scan``).
     rule : FateRule, optional
@@ -76,16 +78,16 @@ def map_jacobian(
     ValueError
         When the trajectory pulls in or escapes before t = nT, where P^n is undefined.
     """
-    n = check_int("n", n, 1)
-    (x0,), (v0,) = initial_conditions([x], [v])
+    n = check_int("periods", periods, 1)
+    (x,), (v,) = initial_conditions([x0], [v0])
     tab = tables(params, steps_per_period, scheme)
     rule = rule or fate_rule(params)
     xn, vn, jac, code = tangent_kernel(
-        float(x0), float(v0), n, tab.packed(), _model(params), rule.packed(), np.empty((0, 2))
+        float(x), float(v), n, tab.packed(), _model(params), rule.packed(), np.empty((0, 2))
     )
     if code != 0:
         raise ValueError(
-            f"P^{n} is undefined at (x, v) = ({x}, {v}): the trajectory "
+            f"P^{n} is undefined at (x, v) = ({x0}, {v0}): the trajectory "
             f"{Fate(code).name} before t = {n} T"
         )
     return MapJacobian(params, n, np.array([xn, vn]), jac, tab.steps, scheme)
@@ -116,22 +118,23 @@ def segment_path(params: Params, tab: Tables, x: float, v: float, rule: FateRule
 
 def trajectory(
     params: Params,
-    x: float,
-    v: float,
+    x0: float,
+    v0: float,
     periods: int = 1,
     *,
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
     scheme: str = DEFAULT_SCHEME,
 ) -> Trajectory:
     """The state at t = 0 and at every step end t = k h, h = T/N, over ``periods`` periods
-    from (x, v), up to the step at which the trajectory pulls in or escapes. Meant for the
+    from (x0, v0), up to the step at which the trajectory pulls in or escapes. Meant for the
     extrema and norms of periodic solutions (the amplitude lemmas); an extremum between two
     steps is missed by at most h^2 max|x''| / 8.
+
     Parameters
     ----------
     params : Params
         The model.
-    x, v : float
+    x0, v0 : float
         The start.
     periods : int
         Periods.
@@ -144,11 +147,11 @@ def trajectory(
         t, x(t), v(t) and the fate.
     """
     periods = check_int("periods", periods, 1)
-    (x0,), (v0,) = initial_conditions([x], [v])
+    (x,), (v,) = initial_conditions([x0], [v0])
     tab = tables(params, steps_per_period, scheme)
     path = np.full((periods * tab.steps + 1, 2), np.nan)
     *_, code = tangent_kernel(
-        float(x0), float(v0), periods, tab.packed(), _model(params), fate_rule(params).packed(), path
+        float(x), float(v), periods, tab.packed(), _model(params), fate_rule(params).packed(), path
     )
     last = int(np.flatnonzero(np.isfinite(path[:, 0]))[-1])
     t = np.arange(last + 1) * (params.period / tab.steps)

@@ -188,6 +188,7 @@ def continue_orbit(
     ``locate_fold``. Stops at ``stop``, when p leaves its range (c < 0, omega <= 0) or
     ``bounds``, after ``max_points``, at the first fold if ``stop_at_fold``, or when the step
     collapses.
+
     Parameters
     ----------
     orbit : PeriodicOrbit
@@ -325,6 +326,7 @@ def critical_damping(
     c = 0) meets its unstable partner and both disappear (a fold of P^n in c): continuation in
     c from params.c up to ``c_max``, refined on the augmented fold system. Returns the Fold
     (``value`` is c*); raises ``OrbitNotFound`` when no fold lies below c_max.
+
     Parameters
     ----------
     params : Params
@@ -353,14 +355,28 @@ def critical_damping(
     return branch.folds[0]
 
 
+@dataclass(frozen=True)
+class FoldCurve:
+    """A fold in c followed through omega: the ``omegas`` reached and the ``folds`` there
+    (``c_fold`` their dampings)."""
+
+    omegas: np.ndarray
+    folds: tuple[Fold, ...]
+
+    @property
+    def c_fold(self) -> np.ndarray:
+        return np.array([fd.value for fd in self.folds])
+
+
 def fold_curve(
     fold: Fold, stop: float, *, step: float = 0.005, min_step: float = 1e-5
-) -> tuple[np.ndarray, list[Fold]]:
+) -> FoldCurve:
     """Follow a fold of nT orbits in c (``fold.parameter == 'c'``) through omega from
     fold.params.omega to ``stop``: Newton on the augmented system at each omega from the
     previous fold, at the fold's own steps per period and scheme, the omega step halved on
     failure (down to ``min_step``) and regrown after success. Returns the omegas reached and their folds; it ends where the fold cannot be
     continued (the family dies, or c* reaches 0).
+
     Parameters
     ----------
     fold : Fold
@@ -372,7 +388,7 @@ def fold_curve(
 
     Returns
     -------
-    (ndarray, list of Fold)
+    FoldCurve
         The omegas reached and their folds.
     """
     if fold.parameter != "c":
@@ -400,7 +416,7 @@ def fold_curve(
         omegas.append(omega)
         folds.append(nxt)
         h = min(2 * h, step)
-    return np.array(omegas), folds
+    return FoldCurve(np.array(omegas), tuple(folds))
 
 
 def follow(

@@ -275,6 +275,7 @@ def damping_threshold(
 ) -> DampingThreshold:
     """Section 4's c* for the elliptic c = 0 nT ``orbit``, every way we read it (see
     ``DampingThreshold``): the procedure raises c by ``ratio`` from ``start`` c_fold.
+
     Parameters
     ----------
     orbit : PeriodicOrbit

@@ -124,6 +124,7 @@ def find_orbit(
     saddle near the potential's hilltop has multipliers ~1e4), where single shooting on
     P^n(z) - z has a tiny basin. Converged when the residual is <= tol (1 + |z|).
 
+
     Parameters
     ----------
     params : Params
@@ -347,6 +348,7 @@ def central_orbit(
     Raises ``OrbitNotFound`` naming the parameters when the averaged field has no equilibrium
     in [0, 1) (the electrostatic force beats the spring everywhere: every start pulls in) or
     Newton fails there.
+
     Parameters
     ----------
     params : Params

@@ -31,6 +31,7 @@ def symmetric_orbits(
     (``samples`` points, Brent to 1e-14), polished by ``find_orbit``, are the orbits. This finds
     every symmetric orbit crossing the lines in ``x_range``, without a 2-d search.
 
+
     Parameters
     ----------
     params : Params

@@ -42,10 +42,11 @@ def batch_source(notebook: Path) -> str:
 
 
 def dependencies(notebook: Path, profile: str, root: Path = ROOT) -> list[Path]:
-    """The files a notebook's batch run under ``profile`` depends on."""
+    """The files a notebook's batch run under ``profile`` depends on, besides its batch
+    source (which ``update`` hashes itself)."""
     modules = _deps.closure([], source=batch_source(notebook))
     extra = [root / "params" / profile / f"{notebook.stem}.yaml", root / "environment.lock"]
-    return [notebook, *modules, *(p for p in extra if p.is_file())]
+    return [*modules, *(p for p in extra if p.is_file())]
 
 
 def update(profile: str, root: Path = ROOT) -> list[Path]:
@@ -55,7 +56,8 @@ def update(profile: str, root: Path = ROOT) -> list[Path]:
     changed = []
     for notebook in sorted((root / "notebooks").glob("[0-9][0-9]_*.py")):
         stamp = folder / f"{notebook.stem}.digest"
-        digest = _deps.digest(dependencies(notebook, profile, root)) + "\n"
+        files = dependencies(notebook, profile, root)
+        digest = _deps.digest(files, [notebook.name, batch_source(notebook)]) + "\n"
         if not stamp.is_file() or stamp.read_text() != digest:
             stamp.write_text(digest)
             changed.append(stamp)
@@ -69,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.list:
         for notebook in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py")):
-            files = dependencies(notebook, args.profile)
+            files = [notebook, *dependencies(notebook, args.profile)]
             print(notebook.stem + ": " + " ".join(str(p.relative_to(ROOT)) for p in files))
         return 0
     update(args.profile)
