@@ -15,6 +15,7 @@ from pullin.chaos import (
     Chaos,
     circle_start,
     classify,
+    compare_early_termination,
     ladder,
     megno_from_growth,
     resonance_q,
@@ -23,6 +24,7 @@ from pullin.chaos import (
     weighted_birkhoff_digits,
 )
 from pullin.chaos.birkhoff import max_gap
+from pullin.chaos.early import stop_ladder
 
 
 @pytest.fixture(scope="module")
@@ -221,6 +223,14 @@ def test_early_termination_keeps_the_full_scan_picture(p13):
     ref = scan(p13, X[:4], V[:4], 600, progress=False)
     for name in ("fate", "exit_period", "amplitude", "x", "v"):
         assert_array_equal(getattr(never.result, name), getattr(ref, name), err_msg=name)
+
+
+def test_compare_early_termination_reports_ratios_and_the_worst_difference(p13):
+    check = compare_early_termination(p13, 12, 600)
+    assert check.starts == 144 and check.wrong_fates == 0 and check.others_identical
+    assert check.period_ratio > 1 and check.worst_amplitude < 1e-3 and check.over_tolerance == 0
+    assert check.wall_ratio > 0 and check.cpu_ratio > 0 and "stopped" in check.summary()
+    assert stop_ladder(600).tolist() == [200, 238, 282, 336, 400, 476, 566]
 
 
 def test_results_do_not_depend_on_the_chunks(p13):

@@ -107,10 +107,13 @@ def drive(
     progress: bool | None,
     desc: str,
     chunk: int | None = None,
+    boundaries=(),
 ) -> None:
     """Call ``call(active, k, done)`` until ``periods`` are done or no start is ``running()``:
     k periods per call, ``chunk`` if given, else timed at CALL_SECONDS (the results do not
-    depend on it)."""
+    depend on it). A call ends at each of ``boundaries`` (the checkpoints where starts stop),
+    so that the next one packs the tiles again."""
+    boundaries = np.asarray(boundaries, dtype=np.int64)
     n = running().size
     show = n * periods * steps > PROGRESS_WORK if progress is None else bool(progress)
     done = 0
@@ -121,14 +124,15 @@ def drive(
             if active.size == 0:
                 bar.update(periods - done)
                 break
-            k = min(k, periods - done)
+            ahead = boundaries[boundaries > done]
+            used = min(k, (int(ahead[0]) if ahead.size else periods) - done, periods - done)
             started = time.perf_counter()
-            call(active, k, done)
+            call(active, used, done)
             elapsed = time.perf_counter() - started
-            done += k
-            bar.update(k)
-            if chunk is None:
-                k = int(max(1, min(4 * k, k * CALL_SECONDS / max(elapsed, 1e-6))))
+            done += used
+            bar.update(used)
+            if chunk is None:  # aim at CALL_SECONDS from the measured rate, growing at most 4x
+                k = int(max(1, min(4 * k, used * CALL_SECONDS / max(elapsed, 1e-6))))
 
 
 def exit_periods(fate: np.ndarray, when: np.ndarray, steps: int) -> np.ndarray:

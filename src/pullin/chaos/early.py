@@ -1,31 +1,49 @@
 """Early termination for long scans: ``scan_until_regular`` runs like ``scan`` but stops a start
-as soon as it is regular enough that its fate and amplitude at the full horizon are known.
+as soon as it is regular enough that its fate and amplitude at the horizon are settled.
 
-A stopped start keeps the fate BOUNDED and the amplitude max |x| reached so far. The stop rule
-is REPORT.md section 6's digits-only rule (no tangent: the kernel is ``scan``'s plus the WB
-sums, ~1.05x its cost per period), at a checkpoint N of the ladder (steps of ~sqrt 2 from 200
-periods, below the horizon):
+A stopped start keeps the fate BOUNDED and the amplitude max |x| reached so far. The kernel is
+``scan``'s (``period_of_tile`` itself) plus the streamed WB sums, the quarter maxima and one
+atan2 per period: ~1.02-1.05x scan's cost per period, no tangent. A start may stop at a
+checkpoint N of a ladder of steps 2^(1/4) from 200 periods (``stop_ladder``) when
 
-* min(dig_x, dig_rot) > STOP_DIGITS at N and at the previous checkpoint (the REGULAR digits
-  test; MEGNO would double the cost per period and changes no fate at the horizon);
-* the quarter-amplitude test: the largest |x| of each quarter of the N periods is within
-  STOP_SPREAD of the max so far. Orbits near high-order chains fill their torus slowly (one at
-  rotation number 24/37 kept its max|x| from 250 to 2000 periods, then gained 1.05e-3 by
-  4000); the quarters expose it. Without the test the worst amplitude error on 100 x 100 was
-  2.0e-3, with it 5.8e-4;
-* the resonance guard: the rotation number is not locked (within max(3 10^-dig_rot, 1e-9)) to a
-  p/q with LOCK_Q[0] <= q <= LOCK_Q[1]. Sticky orbits near the 13/22, 10/17, 17/29, 23/39 and
-  24/37 chains look regular for thousands of periods (MEGNO < 2, 6-7 digits), then leak or
-  grow; without the guard 2 of 6294 stopped starts of the 100 x 100 grid pulled in before
-  2 x 10^4 periods.
+* min(dig_x, dig_rot) > STOP_DIGITS at N and at the checkpoint two below (N / sqrt 2): the
+  REGULAR digits test with the same persistence in time as ``classify``'s (whose sqrt 2 ladder
+  overshoots the first N where it holds by up to sqrt 2). 5.5 digits, not 6: early termination
+  needs the fate at the horizon, not forever, and changed no fate in 31 000 stops;
+* the resonance guard: the rotation number is not locked (within max(3 10^-dig_rot, 1e-9)) to
+  a p/q with LOCK_Q[0] <= q <= LOCK_Q[1]. Sticky orbits near the 13/22, 10/17, 17/29, 23/39 and
+  24/37 chains look regular for thousands of periods, then leak or grow (REPORT.md section 6);
+* the amplitude is converged. Off the low-order islands: each quarter of the N periods
+  reaches within STOP_SPREAD of the max so far, and the N points of the rotation fill the
+  circle to a largest gap (``birkhoff.max_gap``, at rot and rot +- 3 10^-dig_rot) of at most
+  STOP_GAP: a near-resonant orbit (rot = m/q + eps, N q eps << 1) sits in q clumps that drift
+  slowly, so its quarter maxima agree while its max still grows (0.687492 ~ 11/16 gained
+  4.8e-4 after a stop at 336 periods); gap 0.011 keeps q >= 90 clumps only, whose
+  largest deficit is ~8 (gap/2)^2 < 2.5e-4. On an island of a low-order chain (rot locked to
+  m/q, q < LOCK_Q[0]: the 3T, 5T, 7T, 8T islands, 30 % of the stops) its own rotation about
+  the island centre is unknown here: the quarters must agree within ISLAND_SPREAD and must not
+  rise or fall monotonically (a drift).
 
-On the 100 x 100 grid of Fig. 3 at 5000 periods (REPORT.md, M7) this rule saved 3.1x in
-trajectory-periods, changed no fate at 5000 periods and gave a worst amplitude error of 5.8e-4.
-``compare_early_termination`` measures the savings in wall time on any grid.
+Measured on Fig. 3's domain at 5000 periods, against ``scan`` (trajectory-periods):
+
+    grid       rule                     saving   stopped   worst |d amp|   fates changed
+    100 x 100  REPORT.md section 6      3.12x     6206       5.8e-4           0
+    200 x 200  REPORT.md section 6      3.12x    25153       7.3e-4           0
+    100 x 100  this module's defaults   3.27x     6202       3.2e-4           0
+    200 x 200  this module's defaults   3.27x    25075       4.2e-4           0
+
+In wall time, on a shared 2-core machine (``compare_early_termination``, scan and this run
+back to back): 2.9-3.3x on 100 x 100 and 2.7-2.9x on 200 x 200 (CPU time 3.0-3.3x and
+2.8-2.9x); repeated runs of one scan vary by 10-20 % there. Looser settings trade margin for
+periods: ``gap=0.015, island_spread=1e-4`` saves 3.50x with a worst difference of 5.5e-4 on
+200 x 200; ``digits=6.0`` (the REGULAR threshold) saves 3.00x.
+
+``compare_early_termination`` measures the ratio in wall time on any grid.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -37,15 +55,18 @@ from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params
 from ._common import drive, exit_periods, prepare, require_conservative, work
-from .birkhoff import check_horizons, ladder, weight_tables
-from .classify import DIGITS_REGULAR
+from .birkhoff import check_horizons, weight_tables
 from .kernels import early_kernel
 
-STOP_DIGITS = DIGITS_REGULAR  # 5 or 5.5 digits change fates at 5000 periods (REPORT.md, M5)
-STOP_SPREAD = 1e-4  # quarter maxima within this of the max: worst error 5.8e-4 on 100 x 100
-LOCK_Q = (10, 60)  # the resonance guard's denominators
+STOP_DIGITS = 5.5  # 5 changed a fate at 5000 periods on 100 x 100 (REPORT.md M5), 5.5 none
+PERSIST = 0b101  # the digits test at N and at the checkpoint two below (bits: 0 = this one)
+STOP_SPREAD = 2e-4  # the quarters' max |x| within this of the max (with the gap test)
+STOP_GAP = 0.011  # the largest gap of the N rotation points (a clumped orbit waits)
+ISLAND_SPREAD = 5e-5  # the quarters' agreement on the low-order islands (no gap test there)
+LOCK_Q = (10, 60)  # the resonance guard's denominators; below LOCK_Q[0]: islands
 LOCK_TOLERANCE = (3.0, 1e-9)  # locked: |rot - p/q| < max(3 10^-dig_rot, 1e-9)
 STOP_MIN = 200  # no stop before this many periods
+STOP_RATIO = 2**0.25  # the stop ladder's step
 
 
 @dataclass(frozen=True)
@@ -77,30 +98,36 @@ class RegularStops:
 
 
 def criteria(
-    digits,
-    spread,
-    lock_q,
-    persist,
-    gap=0.0,
-    island_spread=None,
-    island_trend=False,
+    digits=STOP_DIGITS,
+    spread=STOP_SPREAD,
+    lock_q=LOCK_Q,
+    persist=PERSIST,
+    gap=STOP_GAP,
+    island_spread=ISLAND_SPREAD,
+    island_trend=True,
     trend=False,
-    gap_uncertainty=3.0,
+    gap_uncertainty=LOCK_TOLERANCE[0],
+    island_digits=None,
 ) -> np.ndarray:
-    """The stop rule as the kernel's array (``kernels.may_stop``)."""
+    """The stop rule as the kernel's array (``kernels.may_stop``): the digits threshold and its
+    persistence bits, the quarter spread, the resonance guard's (q_lo, q_hi) (None: off), the
+    largest rotation gap (0: off), on islands their spread, trend test and digits (default: as
+    elsewhere), and a trend test off the islands."""
     q_lo, q_hi = lock_q if lock_q is not None else (10**9, 0)
     return np.array([
-        digits, spread, q_lo, q_hi, *LOCK_TOLERANCE, STOP_MIN, persist, gap,
-        spread if island_spread is None else island_spread, float(island_trend), gap_uncertainty,
-        float(trend),
+        digits, spread, q_lo, q_hi, *LOCK_TOLERANCE, STOP_MIN, persist, gap, island_spread,
+        float(island_trend), gap_uncertainty, float(trend),
+        digits if island_digits is None else island_digits,
     ], dtype=float)  # fmt: skip
 
 
-def stop_ladder(periods: int) -> np.ndarray:
-    """The checkpoints a start may stop at: the classification ladder below the horizon,
-    from STOP_MIN."""
-    hz = ladder(periods)
-    return hz[(hz < periods) & (hz >= STOP_MIN)]
+def stop_ladder(periods: int, first: int = STOP_MIN, ratio: float = STOP_RATIO) -> np.ndarray:
+    """The checkpoints a start may stop at: even horizons first * ratio^k below ``periods``."""
+    out, h = [], float(first)
+    while round(h / 2) * 2 < periods:
+        out.append(round(h / 2) * 2)
+        h *= ratio
+    return np.array(sorted(set(out)), dtype=np.int64)
 
 
 def scan_until_regular(
@@ -117,11 +144,7 @@ def scan_until_regular(
     center=None,
     progress: bool | None = None,
     chunk: int | None = None,
-    digits: float = STOP_DIGITS,
-    spread: float = STOP_SPREAD,
-    lock_q: tuple[int, int] | None = LOCK_Q,
-    persist: int = 0b11,
-    **rule_options,
+    **rule,
 ) -> RegularStops:
     """``scan`` that stops each start once it is regular at a checkpoint (module docstring).
 
@@ -138,9 +161,9 @@ def scan_until_regular(
         The checkpoints a start may stop at (default ``stop_ladder(periods)``).
     steps_per_period, scheme, pull_in_x, escape_x, progress, center, chunk
         As for ``classify``.
-    digits, spread, lock_q
-        The stop rule's thresholds (defaults: STOP_DIGITS, STOP_SPREAD, LOCK_Q; ``lock_q``
-        None switches the resonance guard off).
+    **rule
+        The stop rule's settings, those of ``criteria`` (defaults: the module's constants);
+        e.g. ``digits=6.0``, ``lock_q=None`` (no resonance guard), ``gap=0`` (no gap test).
 
     Returns
     -------
@@ -162,7 +185,7 @@ def scan_until_regular(
     history = np.zeros(n, dtype=np.int64)
     stop = np.full(n, -1, dtype=np.int64)
     info = np.full((n, 7), np.nan)
-    crit = criteria(digits, spread, lock_q, persist, **rule_options)
+    crit = criteria(**rule)
     tab, model, rule = starts.packed
     N = starts.tab.steps
 
@@ -173,7 +196,8 @@ def scan_until_regular(
             (float(starts.center[0]), float(starts.center[1])), hz // 2, wtab, wsum, crit,
         )  # fmt: skip
 
-    drive(call, lambda: (starts.fate == 0) & (stop < 0), periods, N, progress, "scan", chunk)
+    running = lambda: (starts.fate == 0) & (stop < 0)  # noqa: E731
+    drive(call, running, periods, N, progress, "scan", chunk, boundaries=hz)
     fate = starts.fate
     exit_period = exit_periods(fate, starts.when, N)
     amp = np.where(fate == Fate.PULL_IN, np.maximum(starts.amp, 1.0), starts.amp)
@@ -202,8 +226,9 @@ def scan_until_regular(
 
 @dataclass(frozen=True)
 class EarlyTerminationCheck:
-    """``compare_early_termination``'s report: wall times and trajectory-periods of the plain
-    scan and of ``scan_until_regular``, their ratios, how many starts were stopped, the stopped
+    """``compare_early_termination``'s report: wall and CPU times (NaN for a reference given
+    without) and trajectory-periods of the plain scan and of ``scan_until_regular``, their
+    ratios, how many starts were stopped, the stopped
     starts whose full-horizon fate is not BOUNDED (must be 0), the worst amplitude difference of
     a stopped start and how many exceed ``tolerance``, and whether every start not stopped
     has exactly scan's fate, exit period and amplitude."""
@@ -212,6 +237,8 @@ class EarlyTerminationCheck:
     periods: int
     scan_seconds: float
     early_seconds: float
+    scan_cpu_seconds: float
+    early_cpu_seconds: float
     scan_periods: int
     early_periods: int
     stopped: int
@@ -226,15 +253,21 @@ class EarlyTerminationCheck:
         return self.scan_seconds / self.early_seconds
 
     @property
+    def cpu_ratio(self) -> float:
+        """CPU time (all threads) of the scan over that of the early scan: the wall ratio of an
+        unloaded machine, steadier than the wall ratio on a shared one."""
+        return self.scan_cpu_seconds / self.early_cpu_seconds
+
+    @property
     def period_ratio(self) -> float:
         return self.scan_periods / self.early_periods
 
     def summary(self) -> str:
         return (
             f"{self.starts} starts x {self.periods} periods: wall {self.scan_seconds:.1f} s / "
-            f"{self.early_seconds:.1f} s = {self.wall_ratio:.2f}x, periods "
-            f"{self.period_ratio:.2f}x; {self.stopped} stopped, {self.wrong_fates} with another "
-            f"fate at the horizon, worst |amplitude difference| {self.worst_amplitude:.2e} "
+            f"{self.early_seconds:.1f} s = {self.wall_ratio:.2f}x (CPU {self.cpu_ratio:.2f}x), "
+            f"periods {self.period_ratio:.2f}x; {self.stopped} stopped, {self.wrong_fates} with "
+            f"another fate at the horizon, worst |amplitude difference| {self.worst_amplitude:.2e} "
             f"({self.over_tolerance} over {self.tolerance:g}); the others identical: "
             f"{self.others_identical}"
         )
@@ -256,21 +289,25 @@ def compare_early_termination(
     v_range) (notebook 04's meshgrid) over ``periods`` and compare their pictures.
 
     ``reference`` (a ``scan`` of that grid, e.g. notebook 04's cached 500 x 500 x 5000 map) with
-    its wall time ``reference_seconds`` replaces the plain scan; ``options`` go to both
-    (``steps_per_period``, ``scheme``, ...)."""
+    its wall time ``reference_seconds`` replaces the plain scan; ``options`` go to
+    ``scan_until_regular`` (``steps_per_period`` and ``scheme`` to the scan too). Run both on
+    the same machine at the same load: on a shared one the CPU ratio is the steadier number."""
     X, V = np.meshgrid(np.linspace(*x_range, grid), np.linspace(*v_range, grid))
     scan_options = {k: v for k, v in options.items() if k in ("steps_per_period", "scheme")}
+    scan_cpu = math.nan
     if reference is None:
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         reference = scan(params, X, V, periods, progress=False, **scan_options)
         reference_seconds = time.perf_counter() - started
+        scan_cpu = time.process_time() - cpu
     elif reference_seconds is None:
         raise ValueError("reference_seconds is needed with a reference scan (its wall time)")
     if reference.fate.shape != X.shape or reference.periods != periods:
         raise ValueError("reference is not a scan of this grid over these periods")
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     early = scan_until_regular(params, X, V, periods, progress=False, **options)
     early_seconds = time.perf_counter() - started
+    early_cpu = time.process_time() - cpu
     r, st = early.result, early.stopped
     diff = np.abs(r.amplitude - reference.amplitude)[st]
     same = (
@@ -283,6 +320,8 @@ def compare_early_termination(
         int(periods),
         float(reference_seconds),
         float(early_seconds),
+        float(scan_cpu),
+        float(early_cpu),
         work(reference.fate, reference.exit_period, periods),
         r.work_periods,
         int(st.sum()),

@@ -8,9 +8,10 @@ z* = (x*, v*) (no orbit is stored). The increment is arg(z_{k+1} - z*) - arg(z_k
 measured clockwise (the flow turns clockwise in the (x, v) plane), wrapped to [0, 1) turns.
 That wrap is the exact lift: over a period the angle of z(t) - z*(t), followed along the T
 orbit's path at every step, advances by 0.44-0.72 turns for every start of Fig. 3's 60 x 60 grid
-bounded over 1000 periods (omega = 1.3; about 1/omega turns at other omegas), never by 0 or 1,
-so the section points alone determine it, with no per-step winding count. (A wrap to (-1/2, 1/2]
-instead breaks the observable on 4 % of the starts.)
+bounded over 1000 periods at omega = 1.3, and by 0.42-0.78 turns at omega = 1.2, 1.25 and 1.35
+(30 x 30 grids, 300 periods; tests/test_chaos.py checks a few), never by 0 or 1, so the section
+points alone determine it, with no per-step winding count. (A wrap to (-1/2, 1/2] instead would
+break the observable on 4 % of the starts, those whose increments cross 1/2.)
 
 ``classify_kernel`` carries one deviation vector through the tangent map of the same splitting
 (MEGNO and the FTLE); ``early_kernel`` has no tangent and calls ``period_of_tile`` itself, so its
@@ -199,20 +200,21 @@ def classify_kernel(
                     continue
                 x[gi] = xl[j]
                 v[gi] = vl[j]
-                idx[k] = gi
-                xl[k] = xl[j]
-                vl[k] = vl[j]
-                al[k] = al[j]
-                bl[k] = bl[j]
-                ampl[k] = ampl[j]
-                thl[k] = thl[j]
-                for o in range(3):
-                    sl[o, k] = sl[o, j]
-                for jj in range(j0, nh):
-                    for o in range(4):
-                        accl[jj, o, k] = accl[jj, o, j]
-                code[k] = 0.0
-                wl[k] = 0.0
+                if k != j:  # a lane left before this one: move it down (most periods: none)
+                    idx[k] = gi
+                    xl[k] = xl[j]
+                    vl[k] = vl[j]
+                    al[k] = al[j]
+                    bl[k] = bl[j]
+                    ampl[k] = ampl[j]
+                    thl[k] = thl[j]
+                    for o in range(3):
+                        sl[o, k] = sl[o, j]
+                    for jj in range(j0, nh):
+                        for o in range(4):
+                            accl[jj, o, k] = accl[jj, o, j]
+                    code[k] = 0.0
+                    wl[k] = 0.0
                 k += 1
             m = k
         for j in range(m):  # the lanes still alive carry their state to the next call
@@ -228,7 +230,7 @@ def classify_kernel(
 
 
 @njit(cache=True, inline="always")
-def may_stop(rot, dig_rot, spread, q0, q1, q2, q3, per, crit):
+def may_stop(rot, dig, dig_rot, spread, q0, q1, q2, q3, per, crit):
     """The stop test of a start that passed the digits test at checkpoint ``per`` (crit: see
     ``early.criteria``): the resonance guard; for an island orbit (rotation locked to p/q with
     q < crit[2]) the quarter test at crit[9] and, if crit[10], no monotone trend of the quarter
@@ -237,7 +239,7 @@ def may_stop(rot, dig_rot, spread, q0, q1, q2, q3, per, crit):
     if q >= crit[2]:
         return False  # near a high-order chain: sticky
     if q > 0:  # an island torus of a low-order chain: its own rotation is unknown here
-        if spread > crit[9]:
+        if spread > crit[9] or dig <= crit[13]:
             return False
         up = q0 < q1 and q1 < q2 and q2 < q3
         down = q0 > q1 and q1 > q2 and q2 > q3
@@ -343,7 +345,7 @@ def early_kernel(
                         q0, q1, q2, q3 = ql[jj, 0, j], ql[jj, 1, j], ql[jj, 2, j], ql[jj, 3, j]
                         spread = ampl[j] - min(min(q0, q1), min(q2, q3))
                         rot = 0.5 * (r1 + r2)
-                        if may_stop(rot, dr, spread, q0, q1, q2, q3, per, crit):
+                        if may_stop(rot, dig, dr, spread, q0, q1, q2, q3, per, crit):
                             code[j] = STOPPED
                             gi = idx[j]
                             stop[gi] = per
@@ -366,18 +368,19 @@ def early_kernel(
                     continue
                 x[gi] = xl[j]
                 v[gi] = vl[j]
-                idx[k] = gi
-                xl[k] = xl[j]
-                vl[k] = vl[j]
-                ampl[k] = ampl[j]
-                thl[k] = thl[j]
-                okl[k] = okl[j]
-                for jj in range(j0, nh):
-                    for o in range(4):
-                        accl[jj, o, k] = accl[jj, o, j]
-                        ql[jj, o, k] = ql[jj, o, j]
-                code[k] = 0.0
-                wl[k] = 0.0
+                if k != j:  # a lane left before this one: move it down (most periods: none)
+                    idx[k] = gi
+                    xl[k] = xl[j]
+                    vl[k] = vl[j]
+                    ampl[k] = ampl[j]
+                    thl[k] = thl[j]
+                    okl[k] = okl[j]
+                    for jj in range(j0, nh):
+                        for o in range(4):
+                            accl[jj, o, k] = accl[jj, o, j]
+                            ql[jj, o, k] = ql[jj, o, j]
+                    code[k] = 0.0
+                    wl[k] = 0.0
                 k += 1
             m = k
         for j in range(m):
