@@ -68,6 +68,10 @@ class Starts:
     model: tuple
 
     @property
+    def center_pair(self) -> tuple[float, float]:
+        return float(self.center[0]), float(self.center[1])
+
+    @property
     def packed(self) -> tuple:
         """(tables, model, rule) as the kernels take them."""
         return self.tab.packed(), self.model, self.rule.packed()

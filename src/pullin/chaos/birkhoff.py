@@ -8,7 +8,7 @@ a chaotic orbit it converges no faster than the plain average (Das, Saiki, Sande
 Nonlinearity 30 (2017) 4111; Sander and Meiss, Physica D 411 (2020) 132569). The *digits* of an
 orbit of length 2M compare the averages over its two halves: -log10 |WB_M(z_0) - WB_M(z_M)|.
 On our map the circles are only finitely smooth (h'' jumps at x = 0), so the digits grow like
-~2-2.5 log10 M instead of without bound: REPORT's threshold of 6 digits reflects that.
+~2-2.5 log10 M instead of without bound: CALIBRATION.md's threshold of 6 digits reflects that.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from numba import njit
 
 DIG_CAP = 17.0  # the digits of two averages that agree to the last bit
 
-# The horizons 2 M of the checkpoint ladder: steps of about sqrt(2) (REPORT.md section 5 used
+# The horizons 2 M of the checkpoint ladder: steps of about sqrt(2) (CALIBRATION.md section 5 used
 # 2 x {100, 125, 150, 200, 250, 350, 500, 700, 1000, 1400, 2000, 4000}), continued.
 LADDER_HALVES = (
     10, 15, 20, 25, 35, 50, 70, 100, 125, 150, 200, 250, 350, 500, 700, 1000, 1400, 2000,

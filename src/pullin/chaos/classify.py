@@ -1,7 +1,7 @@
 """REGULAR, CHAOTIC or pull-in: ``classify`` labels every start of the conservative map
 (c = 0) at each checkpoint of a ladder of horizons, from weighted Birkhoff digits and MEGNO.
 
-The indicators, one pass per start (``kernels.classify_kernel``; the trajectory is ``scan``'s
+The indicators, one pass per start (``kernels.birkhoff_kernel``; the trajectory is ``scan``'s
 bit for bit, so fate, exit period and amplitude are scan's too):
 
 * digits (``birkhoff``) of two observables: x(kT), and the rotation increment about the central
@@ -11,7 +11,7 @@ bit for bit, so fate, exit period and amplitude are scan's too):
   suffices in two dimensions: the map preserves area, so for two deviation vectors the wedge
   u1 ^ u2 stays 1 and GALI_2 = |u1^ ^ u2^| = 1/(|u1| |u2|) carries no information beyond their
   growth; it is worse in practice, reading exactly 0 once two vectors of a chaotic orbit align
-  in double precision (REPORT.md section 2, after ~100 iterates of the standard map at k = 1.5).
+  in double precision (CALIBRATION.md section 2: ~100 iterates of the standard map, k = 1.5).
   MEGNO tends to 2 on invariant circles, to 0 near elliptic orbits and grows like lambda n / 2 on
   chaotic ones (Cincotta, Giordano and Simo, Physica D 182 (2003) 151).
 """
@@ -28,11 +28,17 @@ from ..integrate.ensemble import ScanResult
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params
-from ._common import drive, exit_periods, prepare, require_conservative, work
+from ._common import (
+    drive,
+    exit_periods,
+    prepare,
+    require_conservative,
+    work,
+)
 from .birkhoff import check_horizons, ladder, weight_tables
-from .kernels import classify_kernel
+from .kernels import birkhoff_kernel
 
-# The criteria, calibrated in /tmp/chaos_study (REPORT.md sections 4-5) at section 4's
+# The criteria, calibrated in CALIBRATION.md (sections 4-5) at section 4's
 # parameters (omega = 1.3, c = 0) on 50 x 50 and 40 x 40 grids, validated on 100 x 100:
 # * REGULAR: min(dig_x, dig_rot) > DIGITS_REGULAR and MEGNO < MEGNO_REGULAR at this checkpoint
 #   and the previous one. Sticky orbits that leak reach 5.2-5.6 digits at 2x250-2x1000 (the p95
@@ -140,7 +146,7 @@ class ChaosResult:
     def bracket(self) -> dict[str, np.ndarray]:
         """Per checkpoint N: the fractions of each label, and the bounded fraction at N. The
         regular fraction at N bounds the fraction bounded forever from below (up to the
-        residual false-REGULAR rate, ~0.1-0.3 % of REGULAR starts: REPORT.md), the bounded
+        residual false-REGULAR rate, ~0.1-0.3 % of REGULAR starts: CALIBRATION.md), the bounded
         fraction at N from above."""
         table: dict[str, np.ndarray] = {"horizon": self.horizons.copy()}
         for c in Chaos:
@@ -246,10 +252,10 @@ def classify(
     N = starts.tab.steps
 
     def call(active, k, done):
-        classify_kernel(
-            starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, tan, acc, out,
-            active, k, done, N, tab, model, rule, TILE, (float(starts.center[0]),
-            float(starts.center[1])), hz // 2, wtab, wsum,
+        birkhoff_kernel(
+            starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, acc, tan, out,
+            None, None, None, None, active, k, done, N, tab, model, rule,
+            TILE, starts.center_pair, hz // 2, wtab, wsum, None,
         )  # fmt: skip
 
     drive(call, lambda: starts.fate == 0, periods, N, progress, "classify", chunk)

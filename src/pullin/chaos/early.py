@@ -12,7 +12,7 @@ checkpoint N of a ladder of steps 2^(1/4) from 200 periods (``stop_ladder``) whe
   needs the fate at the horizon, not forever, and changed no fate in 31 000 stops;
 * the resonance guard: the rotation number is not locked (within max(3 10^-dig_rot, 1e-9)) to
   a p/q with LOCK_Q[0] <= q <= LOCK_Q[1]. Sticky orbits near the 13/22, 10/17, 17/29, 23/39 and
-  24/37 chains look regular for thousands of periods, then leak or grow (REPORT.md section 6);
+  24/37 chains look regular for thousands of periods, then leak or grow (CALIBRATION.md section 6);
 * the amplitude is converged. Off the low-order islands: each quarter of the N periods
   reaches within STOP_SPREAD of the max so far, and the N points of the rotation fill the
   circle to a largest gap (``birkhoff.max_gap``, at rot and rot +- 3 10^-dig_rot) of at most
@@ -27,8 +27,8 @@ checkpoint N of a ladder of steps 2^(1/4) from 200 periods (``stop_ladder``) whe
 Measured on Fig. 3's domain at 5000 periods, against ``scan`` (trajectory-periods):
 
     grid       rule                     saving   stopped   worst |d amp|   fates changed
-    100 x 100  REPORT.md section 6      3.12x     6206       5.8e-4           0
-    200 x 200  REPORT.md section 6      3.12x    25153       7.3e-4           0
+    100 x 100  CALIBRATION.md section 6      3.12x     6206       5.8e-4           0
+    200 x 200  CALIBRATION.md section 6      3.12x    25153       7.3e-4           0
     100 x 100  this module's defaults   3.27x     6202       3.2e-4           0
     200 x 200  this module's defaults   3.27x    25075       4.2e-4           0
 
@@ -54,11 +54,17 @@ from ..integrate.ensemble import ScanResult, scan
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params
-from ._common import drive, exit_periods, prepare, require_conservative, work
+from ._common import (
+    drive,
+    exit_periods,
+    prepare,
+    require_conservative,
+    work,
+)
 from .birkhoff import check_horizons, weight_tables
-from .kernels import early_kernel
+from .kernels import birkhoff_kernel
 
-STOP_DIGITS = 5.5  # 5 changed a fate at 5000 periods on 100 x 100 (REPORT.md M5), 5.5 none
+STOP_DIGITS = 5.5  # 5 changed a fate at 5000 periods on 100 x 100 (CALIBRATION.md M5), 5.5 none
 PERSIST = 0b101  # the digits test at N and at the checkpoint two below (bits: 0 = this one)
 STOP_SPREAD = 2e-4  # the quarters' max |x| within this of the max (with the gap test)
 STOP_GAP = 0.011  # the largest gap of the N rotation points (a clumped orbit waits)
@@ -190,10 +196,10 @@ def scan_until_regular(
     N = starts.tab.steps
 
     def call(active, k, done):
-        early_kernel(
-            starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, acc, qmax,
-            history, stop, info, active, k, done, N, tab, model, rule, TILE,
-            (float(starts.center[0]), float(starts.center[1])), hz // 2, wtab, wsum, crit,
+        birkhoff_kernel(
+            starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, acc, None,
+            None, qmax, history, stop, info, active, k, done, N, tab, model, rule, TILE,
+            starts.center_pair, hz // 2, wtab, wsum, crit,
         )  # fmt: skip
 
     running = lambda: (starts.fate == 0) & (stop < 0)  # noqa: E731

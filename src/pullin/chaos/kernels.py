@@ -2,7 +2,7 @@
 tiles of trajectories in parallel, branch-free lane loops, finished lanes leave their tile at
 the end of each period.
 
-Both kernels stream, per start and per checkpoint of the ladder, the weighted Birkhoff sums of
+The kernel streams, per start and per checkpoint of the ladder, the weighted Birkhoff sums of
 two observables: x at the section times and the rotation increment about the central T point
 z* = (x*, v*) (no orbit is stored). The increment is arg(z_{k+1} - z*) - arg(z_k - z*), arg
 measured clockwise (the flow turns clockwise in the (x, v) plane), wrapped to [0, 1) turns.
@@ -13,10 +13,10 @@ bounded over 1000 periods at omega = 1.3, and by 0.42-0.78 turns at omega = 1.2,
 points alone determine it, with no per-step winding count. (A wrap to (-1/2, 1/2] instead would
 break the observable on 4 % of the starts, those whose increments cross 1/2.)
 
-``classify_kernel`` carries one deviation vector through the tangent map of the same splitting
-(MEGNO and the FTLE); ``early_kernel`` has no tangent and calls ``period_of_tile`` itself, so its
-trajectories are ``scan``'s. ``period_of_tile_tangent`` repeats ``period_of_tile``'s arithmetic
-operation for operation (the test suite checks that the trajectories are bit-identical).
+One kernel, ``birkhoff_kernel``, serves ``classify`` (with one deviation vector per start,
+carried through the tangent map of the same splitting: MEGNO and the FTLE) and
+``scan_until_regular`` (with the stop rule instead); it advances its tiles with
+``integrate.kernels.period_of_tile``, so the trajectories are ``scan``'s bit for bit.
 """
 
 from __future__ import annotations
@@ -26,58 +26,11 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..fates import fate_code
 from ..integrate.kernels import period_of_tile
-from ..model import force_and_derivative
 from .birkhoff import digits_of, locked_denominator, max_gap
 
 TWO_PI = 2.0 * math.pi
 STOPPED = 9.0  # the lane code of a start stopped as regular (not a Fate: it stays BOUNDED)
-
-
-@njit(cache=True, inline="always")
-def period_of_tile_tangent(xl, vl, al, bl, amp, code, when, m, step0, tab, model, rule):
-    """``period_of_tile`` with a deviation vector (al, bl) advanced by the tangent map of the
-    same kicks and drifts: x, v, amp, code and when come out exactly as there."""
-    kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
-    alpha, cubic = model
-    for j in range(m):
-        f, dfx = force_and_derivative(xl[j], kick0_V2, alpha, cubic)
-        vl[j] += kick0_w * f
-        bl[j] += kick0_w * dfx * al[j]
-    for i in range(kick_w.size):
-        st = i % s
-        g = drift_g[st]
-        e = drift_e[st]
-        w = kick_w[i]
-        V2 = kick_V2[i]
-        if st == s - 1:
-            stepno = float(step0 + i // s + 1)
-            for j in range(m):
-                xj = xl[j] + g * vl[j]
-                vj = vl[j] * e
-                aj = al[j] + g * bl[j]
-                bj = bl[j] * e
-                alive = code[j] == 0.0
-                amp[j] = max(amp[j], abs(min(xj, 1.0))) if alive else amp[j]
-                newc = fate_code(xj, vj, rule)
-                hit = alive and newc != 0.0
-                code[j] = newc if hit else code[j]
-                when[j] = stepno if hit else when[j]
-                f, dfx = force_and_derivative(xj, V2, alpha, cubic)
-                xl[j] = xj
-                vl[j] = vj + w * f
-                al[j] = aj
-                bl[j] = bj + w * dfx * aj
-        else:
-            for j in range(m):
-                xj = xl[j] + g * vl[j]
-                aj = al[j] + g * bl[j]
-                f, dfx = force_and_derivative(xj, V2, alpha, cubic)
-                xl[j] = xj
-                vl[j] = vl[j] * e + w * f
-                al[j] = aj
-                bl[j] = bl[j] * e + w * dfx * aj
 
 
 @njit(cache=True, inline="always")
@@ -115,120 +68,6 @@ def _accumulate(accl, xl, rl, m, per, j0, halves, wtab):
                 row[j] += wx * xl[j]
 
 
-@njit(parallel=True, cache=True)
-def classify_kernel(
-    x, v, amp, fate, when, th, tan, acc, out, active, n_periods, period0, steps, tab, model,
-    rule, tile, center, halves, wtab, wsum,
-):  # fmt: skip
-    """Advance the starts ``active`` by n_periods from period0 (in place, like
-    ``ensemble_kernel``) with their deviation vectors and WB sums. tan (n, 5): the deviation
-    (a, b), sum ln d_k, sum k ln d_k, sum Y(k); acc (n, H, 4) the WB sums; at the checkpoint of
-    horizon 2 halves[jj], out[i, jj] receives dig_x, dig_rot, the rotation number, MEGNO <Y>
-    and the FTLE (per period)."""
-    n_active = active.size
-    n_tiles = (n_active + tile - 1) // tile
-    nh = halves.size
-    for t in prange(n_tiles):
-        lo = t * tile
-        m = min(n_active, lo + tile) - lo
-        idx = active[lo : lo + m].copy()
-        # checkpoints still ahead: only their sums travel
-        j0 = 0
-        while j0 < nh and 2 * halves[j0] <= period0:
-            j0 += 1
-        xl = np.empty(m)
-        vl = np.empty(m)
-        al = np.empty(m)
-        bl = np.empty(m)
-        ampl = np.empty(m)
-        thl = np.empty(m)
-        rl = np.empty(m)
-        sl = np.empty((3, m))
-        code = np.zeros(m)
-        wl = np.zeros(m)
-        accl = np.zeros((nh, 4, m))
-        for j in range(m):
-            gi = idx[j]
-            xl[j] = x[gi]
-            vl[j] = v[gi]
-            ampl[j] = amp[gi]
-            thl[j] = th[gi]
-            al[j] = tan[gi, 0]
-            bl[j] = tan[gi, 1]
-            for o in range(3):
-                sl[o, j] = tan[gi, 2 + o]
-            for jj in range(j0, nh):
-                for o in range(4):
-                    accl[jj, o, j] = acc[gi, jj, o]
-        for p in range(n_periods):
-            if m == 0:
-                break
-            per = period0 + p + 1
-            step0 = (per - 1) * steps
-            period_of_tile_tangent(xl, vl, al, bl, ampl, code, wl, m, step0, tab, model, rule)
-            _increments(xl, vl, thl, rl, m, center)
-            two_over = 2.0 / per
-            for j in range(m):
-                norm = math.sqrt(al[j] * al[j] + bl[j] * bl[j])
-                ld = math.log(norm)
-                al[j] /= norm
-                bl[j] /= norm
-                sl[0, j] += ld
-                sl[1, j] += per * ld
-                sl[2, j] += two_over * sl[1, j]
-            _accumulate(accl, xl, rl, m, per, j0, halves, wtab)
-            for jj in range(j0, nh):
-                if per == 2 * halves[jj]:
-                    wj = wsum[jj]
-                    for j in range(m):
-                        if code[j] == 0.0:
-                            gi = idx[j]
-                            out[gi, jj, 0] = digits_of(accl[jj, 0, j] / wj - accl[jj, 1, j] / wj)
-                            r1 = accl[jj, 2, j] / wj
-                            r2 = accl[jj, 3, j] / wj
-                            out[gi, jj, 1] = digits_of(r1 - r2)
-                            out[gi, jj, 2] = 0.5 * (r1 + r2)
-                            out[gi, jj, 3] = sl[2, j] / per
-                            out[gi, jj, 4] = sl[0, j] / per
-            k = 0
-            for j in range(m):
-                gi = idx[j]
-                amp[gi] = ampl[j]
-                if code[j] != 0.0:
-                    fate[gi] = np.int8(code[j])
-                    when[gi] = np.int64(wl[j])
-                    continue
-                x[gi] = xl[j]
-                v[gi] = vl[j]
-                if k != j:  # a lane left before this one: move it down (most periods: none)
-                    idx[k] = gi
-                    xl[k] = xl[j]
-                    vl[k] = vl[j]
-                    al[k] = al[j]
-                    bl[k] = bl[j]
-                    ampl[k] = ampl[j]
-                    thl[k] = thl[j]
-                    for o in range(3):
-                        sl[o, k] = sl[o, j]
-                    for jj in range(j0, nh):
-                        for o in range(4):
-                            accl[jj, o, k] = accl[jj, o, j]
-                    code[k] = 0.0
-                    wl[k] = 0.0
-                k += 1
-            m = k
-        for j in range(m):  # the lanes still alive carry their state to the next call
-            gi = idx[j]
-            th[gi] = thl[j]
-            tan[gi, 0] = al[j]
-            tan[gi, 1] = bl[j]
-            for o in range(3):
-                tan[gi, 2 + o] = sl[o, j]
-            for jj in range(j0, nh):
-                for o in range(4):
-                    acc[gi, jj, o] = accl[jj, o, j]
-
-
 @njit(cache=True, inline="always")
 def may_stop(rot, dig, dig_rot, spread, q0, q1, q2, q3, per, crit):
     """The stop test of a start that passed the digits test at checkpoint ``per`` (crit: see
@@ -259,21 +98,27 @@ def may_stop(rot, dig, dig_rot, spread, q0, q1, q2, q3, per, crit):
 
 
 @njit(parallel=True, cache=True)
-def early_kernel(
-    x, v, amp, fate, when, th, acc, qmax, history, stop, info, active, n_periods, period0,
-    steps, tab, model, rule, tile, center, halves, wtab, wsum, crit,
+def birkhoff_kernel(
+    x, v, amp, fate, when, th, acc, tan, out, qmax, history, stop, info, active, n_periods,
+    period0, steps, tab, model, rule, tile, center, halves, wtab, wsum, crit,
 ):  # fmt: skip
-    """``ensemble_kernel`` (its ``period_of_tile``, so ``scan``'s trajectories) plus, per start,
-    the WB sums (acc (n, H, 4)) and the largest |x| of each quarter of each checkpoint's
-    horizon (qmax (n, H, 4)). At a checkpoint a start stops (stop[i] = that period, fate
-    BOUNDED, x, v its section state there) when min(dig_x, dig_rot) > crit[0] there and at the
-    previous checkpoints that the bits of crit[7] ask for (bit 0 this one, bit 1 the previous,
-    ...; ``history`` holds each start's bits), the horizon is >= crit[6] and ``may_stop``
-    agrees. info[i]: digits, rotation number, quarter spread and the four quarter maxima at
-    the stop."""
-    dig_min = crit[0]
-    n_min = crit[6]
-    mask = np.int64(crit[7])
+    """Advance the starts ``active`` by n_periods from period0, in place (``ensemble_kernel``'s
+    ``period_of_tile``, so ``scan``'s trajectories), with their WB sums acc (n, H, 4).
+
+    ``classify`` passes tan (n, 5: the deviation (a, b), sum ln d_k, sum k ln d_k, sum Y(k))
+    and out (n, H, 5): at the checkpoint of horizon 2 halves[jj], out[i, jj] receives dig_x,
+    dig_rot, the rotation number, MEGNO <Y> and the FTLE (per period).
+    ``scan_until_regular`` passes the stop rule crit (``early.criteria``), qmax (n, H, 4: the
+    largest |x| of each quarter of each checkpoint's horizon), history, stop and info: at a
+    checkpoint a start stops (stop[i] = that period, fate BOUNDED, x, v its section state there)
+    when min(dig_x, dig_rot) > crit[0] there and at the previous checkpoints that the bits of
+    crit[7] ask for (``history`` holds each start's bits), the horizon is >= crit[6] and
+    ``may_stop`` agrees; info[i]: digits, rotation number, quarter spread and the four quarter
+    maxima at the stop. tan = out = None switch the first part off, crit = qmax = history =
+    stop = info = None the second (numba compiles a version without it).
+    """
+    tangent = tan is not None
+    stopping = crit is not None
     n_active = active.size
     n_tiles = (n_active + tile - 1) // tile
     nh = halves.size
@@ -281,73 +126,110 @@ def early_kernel(
         lo = t * tile
         m = min(n_active, lo + tile) - lo
         idx = active[lo : lo + m].copy()
+        # checkpoints still ahead: only their sums travel
         j0 = 0
         while j0 < nh and 2 * halves[j0] <= period0:
             j0 += 1
+        mt = m if tangent else 0
+        ms = m if stopping else 0
         xl = np.empty(m)
         vl = np.empty(m)
         ampl = np.empty(m)
         pml = np.empty(m)
         thl = np.empty(m)
         rl = np.empty(m)
-        okl = np.empty(m, dtype=np.int64)
         code = np.zeros(m)
         wl = np.zeros(m)
         accl = np.zeros((nh, 4, m))
-        ql = np.zeros((nh, 4, m))
+        al = np.empty(mt)
+        bl = np.empty(mt)
+        sl = np.empty((3, mt))
+        none = np.empty(0)
+        okl = np.empty(ms, dtype=np.int64)
+        ql = np.zeros((nh, 4, ms))
         for j in range(m):
             gi = idx[j]
             xl[j] = x[gi]
             vl[j] = v[gi]
             ampl[j] = amp[gi]
             thl[j] = th[gi]
-            okl[j] = history[gi]
             for jj in range(j0, nh):
                 for o in range(4):
                     accl[jj, o, j] = acc[gi, jj, o]
-                    ql[jj, o, j] = qmax[gi, jj, o]
+                    if crit is not None:
+                        ql[jj, o, j] = qmax[gi, jj, o]
+            if tan is not None:
+                al[j] = tan[gi, 0]
+                bl[j] = tan[gi, 1]
+                for o in range(3):
+                    sl[o, j] = tan[gi, 2 + o]
+            if crit is not None:
+                okl[j] = history[gi]
         for p in range(n_periods):
             if m == 0:
                 break
             per = period0 + p + 1
             for j in range(m):
                 pml[j] = 0.0
-            period_of_tile(xl, vl, pml, code, wl, m, (per - 1) * steps, tab, model, rule)
+            step0 = (per - 1) * steps
+            if tan is None:  # ``period_of_tile`` compiled without the tangent
+                period_of_tile(xl, vl, pml, code, wl, m, step0, tab, model, rule, none, none)
+            else:
+                period_of_tile(xl, vl, pml, code, wl, m, step0, tab, model, rule, al, bl)
             for j in range(m):
                 ampl[j] = max(ampl[j], pml[j])
             _increments(xl, vl, thl, rl, m, center)
+            if tan is not None:  # renormalise the deviation; MEGNO's running sums
+                two_over = 2.0 / per
+                for j in range(m):
+                    norm = math.sqrt(al[j] * al[j] + bl[j] * bl[j])
+                    ld = math.log(norm)
+                    al[j] /= norm
+                    bl[j] /= norm
+                    sl[0, j] += ld
+                    sl[1, j] += per * ld
+                    sl[2, j] += two_over * sl[1, j]
             _accumulate(accl, xl, rl, m, per, j0, halves, wtab)
-            for jj in range(j0, nh):  # the quarter of the horizon that period per is in
+            for jj in range(j0, nh):
                 mm = halves[jj]
                 if per > 2 * mm:
                     continue
-                q2 = 2 * (per - 1)
-                qi = (
-                    (1 if q2 >= mm else 0) + (1 if q2 >= 2 * mm else 0) + (1 if q2 >= 3 * mm else 0)
-                )
-                row = ql[jj, qi]
-                for j in range(m):
-                    row[j] = max(row[j], pml[j])
+                if crit is not None:  # the quarter of the horizon that period per is in
+                    q2 = 2 * (per - 1)
+                    qi = (1 if q2 >= mm else 0) + (1 if q2 >= 2 * mm else 0)
+                    qi += 1 if q2 >= 3 * mm else 0
+                    row = ql[jj, qi]
+                    for j in range(m):
+                        row[j] = max(row[j], pml[j])
                 if per < 2 * mm:
                     continue
                 wj = wsum[jj]
                 for j in range(m):
                     if code[j] != 0.0:
                         continue
+                    gi = idx[j]
                     dx = digits_of(accl[jj, 0, j] / wj - accl[jj, 1, j] / wj)
                     r1 = accl[jj, 2, j] / wj
                     r2 = accl[jj, 3, j] / wj
                     dr = digits_of(r1 - r2)
+                    rot = 0.5 * (r1 + r2)
+                    if tan is not None:
+                        out[gi, jj, 0] = dx
+                        out[gi, jj, 1] = dr
+                        out[gi, jj, 2] = rot
+                        out[gi, jj, 3] = sl[2, j] / per
+                        out[gi, jj, 4] = sl[0, j] / per
+                    if crit is None:
+                        continue
                     dig = min(dx, dr)
-                    bits = (okl[j] << 1) | (1 if dig > dig_min else 0)
+                    bits = (okl[j] << 1) | (1 if dig > crit[0] else 0)
                     okl[j] = bits
-                    if (bits & mask) == mask and per >= n_min:
+                    mask = np.int64(crit[7])
+                    if (bits & mask) == mask and per >= crit[6]:
                         q0, q1, q2, q3 = ql[jj, 0, j], ql[jj, 1, j], ql[jj, 2, j], ql[jj, 3, j]
                         spread = ampl[j] - min(min(q0, q1), min(q2, q3))
-                        rot = 0.5 * (r1 + r2)
                         if may_stop(rot, dig, dr, spread, q0, q1, q2, q3, per, crit):
                             code[j] = STOPPED
-                            gi = idx[j]
                             stop[gi] = per
                             info[gi, 0] = dig
                             info[gi, 1] = rot
@@ -358,36 +240,48 @@ def early_kernel(
             for j in range(m):
                 gi = idx[j]
                 amp[gi] = ampl[j]
-                if code[j] != 0.0:
-                    if code[j] == STOPPED:
-                        x[gi] = xl[j]
-                        v[gi] = vl[j]
-                    else:
-                        fate[gi] = np.int8(code[j])
-                        when[gi] = np.int64(wl[j])
+                if code[j] != 0.0 and code[j] != STOPPED:
+                    fate[gi] = np.int8(code[j])
+                    when[gi] = np.int64(wl[j])
                     continue
                 x[gi] = xl[j]
                 v[gi] = vl[j]
+                if code[j] == STOPPED:
+                    continue
                 if k != j:  # a lane left before this one: move it down (most periods: none)
                     idx[k] = gi
                     xl[k] = xl[j]
                     vl[k] = vl[j]
                     ampl[k] = ampl[j]
                     thl[k] = thl[j]
-                    okl[k] = okl[j]
                     for jj in range(j0, nh):
                         for o in range(4):
                             accl[jj, o, k] = accl[jj, o, j]
-                            ql[jj, o, k] = ql[jj, o, j]
+                            if crit is not None:
+                                ql[jj, o, k] = ql[jj, o, j]
+                    if tan is not None:
+                        al[k] = al[j]
+                        bl[k] = bl[j]
+                        for o in range(3):
+                            sl[o, k] = sl[o, j]
+                    if crit is not None:
+                        okl[k] = okl[j]
                     code[k] = 0.0
                     wl[k] = 0.0
                 k += 1
             m = k
-        for j in range(m):
+        for j in range(m):  # the lanes still alive carry their state to the next call
             gi = idx[j]
             th[gi] = thl[j]
-            history[gi] = okl[j]
             for jj in range(j0, nh):
                 for o in range(4):
                     acc[gi, jj, o] = accl[jj, o, j]
-                    qmax[gi, jj, o] = ql[jj, o, j]
+                    if crit is not None:
+                        qmax[gi, jj, o] = ql[jj, o, j]
+            if tan is not None:
+                tan[gi, 0] = al[j]
+                tan[gi, 1] = bl[j]
+                for o in range(3):
+                    tan[gi, 2 + o] = sl[o, j]
+            if crit is not None:
+                history[gi] = okl[j]

@@ -15,38 +15,49 @@ TILE = 128  # trajectories per tile: the lane loops' length
 
 
 @njit(cache=True, inline="always")
-def period_of_tile(xl, vl, amp, code, when, m, step0, tab, model, rule):
+def period_of_tile(xl, vl, amp, code, when, m, step0, tab, model, rule, al, bl):
     """Advance lanes 0..m-1 of (xl, vl) by one period; at every step end, lanes still alive are
     labelled (``fates.fate_code``) and their amplitude max |min(x, 1)| updated (x is clipped at
-    the plate, so a step past it does not count). ``when`` gets the step number of a label."""
+    the plate, so a step past it does not count). ``when`` gets the step number of a label.
+
+    If al, bl are not empty, the deviation vectors (al, bl) are advanced by the tangent map of
+    the same kicks and drifts (``pullin.chaos``'s MEGNO): x, v, amp, code and when come out the
+    same either way. Pass ``np.empty(0)`` allocated in the calling kernel for none: its size is
+    then a constant and the compiler drops the tangent branches, so ``scan`` pays nothing.
+    """
+    tangent = al.size > 0
     kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
     alpha, cubic = model
     for j in range(m):
-        vl[j] += kick0_w * force(xl[j], kick0_V2, alpha, cubic)
+        f, dfx = force_and_derivative(xl[j], kick0_V2, alpha, cubic)
+        vl[j] += kick0_w * f
+        if tangent:
+            bl[j] += kick0_w * dfx * al[j]
     for i in range(kick_w.size):
         st = i % s
         g = drift_g[st]
         e = drift_e[st]
         w = kick_w[i]
         V2 = kick_V2[i]
-        if st == s - 1:
-            stepno = float(step0 + i // s + 1)
-            for j in range(m):
-                xj = xl[j] + g * vl[j]
-                vj = vl[j] * e
+        last = st == s - 1
+        stepno = float(step0 + i // s + 1)
+        for j in range(m):
+            xj = xl[j] + g * vl[j]
+            vj = vl[j] * e
+            if last:
                 alive = code[j] == 0.0
                 amp[j] = max(amp[j], abs(min(xj, 1.0))) if alive else amp[j]
                 newc = fate_code(xj, vj, rule)
                 hit = alive and newc != 0.0
                 code[j] = newc if hit else code[j]
                 when[j] = stepno if hit else when[j]
-                xl[j] = xj
-                vl[j] = vj + w * force(xj, V2, alpha, cubic)
-        else:
-            for j in range(m):
-                xj = xl[j] + g * vl[j]
-                xl[j] = xj
-                vl[j] = vl[j] * e + w * force(xj, V2, alpha, cubic)
+            f, dfx = force_and_derivative(xj, V2, alpha, cubic)
+            xl[j] = xj
+            vl[j] = vj + w * f
+            if tangent:
+                aj = al[j] + g * bl[j]
+                al[j] = aj
+                bl[j] = bl[j] * e + w * dfx * aj
 
 
 @njit(parallel=True, cache=True)
@@ -71,6 +82,7 @@ def ensemble_kernel(
         # float lanes keep the labelling loop vectorisable (codes and step numbers are exact)
         code = np.zeros(m)
         wl = np.zeros(m)
+        none = np.empty(0)  # no deviation vectors
         for j in range(m):
             xl[j] = x[idx[j]]
             vl[j] = v[idx[j]]
@@ -79,7 +91,7 @@ def ensemble_kernel(
             if m == 0:
                 break
             step0 = (period0 + p) * steps
-            period_of_tile(xl, vl, al, code, wl, m, step0, tab, model, rule)
+            period_of_tile(xl, vl, al, code, wl, m, step0, tab, model, rule, none, none)
             k = 0
             for j in range(m):
                 gi = idx[j]
