@@ -119,7 +119,9 @@ out.figure(figures.a_alpha_figure(A), "a_alpha")
 
 # %%
 S = graphene.sknw19_check(np.linspace(0.0, cfg.alpha_max, cfg.alpha_points), cfg.omega)
-print(f"simulated vs SKNW19 lambda^2: largest relative difference {S.relative_difference.max():.1e}")
+print(
+    f"simulated vs SKNW19 lambda^2: largest relative difference {S.relative_difference.max():.1e}"
+)
 print(f"dynamic / static: {np.min(S.sknw19 / S.static):.3f} .. {np.max(S.sknw19 / S.static):.3f}")
 assert S.relative_difference.max() < 1e-8
 out.table(
@@ -194,7 +196,9 @@ points = {
 }
 lams = np.geomspace(0.15, 1.6, cfg.diagram_lams)
 options = dict(periods=cfg.periods, c_small=cfg.c_small, search_grid=cfg.pull_in_grid, lam_top=1.6)
-diagrams = {k: graphene.operational_diagram(v, lams, cfg.omega, **options) for k, v in points.items()}
+diagrams = {
+    k: graphene.operational_diagram(v, lams, cfg.omega, **options) for k, v in points.items()
+}
 table = {k: [] for k in ("panel", "alpha", "delta", "lam_existence", "lam_sknw19")}
 table |= {"lam_pull_in_lemma": [], "lam_pull_in_c0": [], "lam_pull_in_small_c": []}
 for name, d in diagrams.items():
@@ -208,7 +212,10 @@ for key in ("lam_pull_in_c0", "lam_pull_in_small_c"):
     table[f"{key}_found"] = [int(np.isfinite(v)) for v in table[key]]
     table[key] = [v if np.isfinite(v) else 1.6 for v in table[key]]
 out.table("operational_boundaries", table)
-print("existence below the pull-in lemma everywhere:", all(np.all(d.existence <= d.lemma) for d in diagrams.values()))
+print(
+    "existence below the pull-in lemma everywhere:",
+    all(np.all(d.existence <= d.lemma) for d in diagrams.values()),
+)
 assert all(np.all(d.pull_in_c0 <= d.lemma) for d in diagrams.values()), "pull-in above the lemma"
 titles = {"alpha_delta0": r"$\delta$ = 0", "alpha_delta": rf"$\delta$ = {cfg.diagram_delta:g}"}
 titles["delta"] = rf"$\alpha$ = {cfg.alpha:g}"

@@ -111,7 +111,9 @@ out.figure(fig, "amplitude_map")
 
 # %%
 study = {"study": [], "periods": [], "steps_per_period": [], "grid": [], "bounded_fraction": []}
-rows = [("horizon", H, cfg.steps_per_period, cfg.grid, amp.bounded_at(H).mean()) for H in cfg.horizons]
+rows = [
+    ("horizon", H, cfg.steps_per_period, cfg.grid, amp.bounded_at(H).mean()) for H in cfg.horizons
+]
 labels = {N: amplitude_scan(cfg.step_grid, cfg.step_periods, N).fate for N in cfg.steps}
 for N, fate in labels.items():
     rows.append(("step", cfg.step_periods, N, cfg.step_grid, np.mean(fate == Fate.BOUNDED)))
@@ -120,7 +122,8 @@ for row in rows:
         study[key].append(value if isinstance(value, str) else float(value))
 flips = {N: float(np.mean(labels[N] != labels[max(cfg.steps)])) for N in cfg.steps}
 study["labels_differing_from_finest_step"] = [
-    flips[int(n)] if s == "step" else 0.0 for s, n in zip(study["study"], study["steps_per_period"], strict=True)
+    flips[int(n)] if s == "step" else 0.0
+    for s, n in zip(study["study"], study["steps_per_period"], strict=True)
 ]
 print("against the horizon:", [(r[1], round(r[4], 4)) for r in rows if r[0] == "horizon"])
 print("against the step:", [(r[2], round(r[4], 4)) for r in rows if r[0] == "step"], flips)

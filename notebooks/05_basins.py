@@ -108,10 +108,14 @@ def labelled(c, n, periods):
 # %%
 mapper, result = labelled(cfg.c, cfg.grid, cfg.periods)
 cfg.premise(
-    [a.name for a in mapper.attractors[:2]] == ["T", "3T"], "the T and 3T attractors are not both found"
+    [a.name for a in mapper.attractors[:2]] == ["T", "3T"],
+    "the T and 3T attractors are not both found",
 )
 for a in mapper.attractors:
-    print(f"{a.name}: capture radius {a.radius:.2e}, contraction {a.contraction:.5f} per {a.orbit.period} periods")
+    print(
+        f"{a.name}: capture radius {a.radius:.2e}, "
+        f"contraction {a.contraction:.5f} per {a.orbit.period} periods"
+    )
 fractions = result.fractions()
 print("fractions:", {k: round(v, 4) for k, v in fractions.items()})
 xs, vs = np.linspace(*cfg.x_range, cfg.grid), np.linspace(*cfg.v_range, cfg.grid)
@@ -149,7 +153,9 @@ assert fractions["ESCAPED"] == 0.0
 # by less than their pin (`pullin.paper.pins`, three labels of a 30^2 grid).
 
 # %%
-Xs, Vs = np.meshgrid(np.linspace(*cfg.x_range, cfg.step_grid), np.linspace(*cfg.v_range, cfg.step_grid))
+Xs, Vs = np.meshgrid(
+    np.linspace(*cfg.x_range, cfg.step_grid), np.linspace(*cfg.v_range, cfg.step_grid)
+)
 
 
 def fractions_at(n):

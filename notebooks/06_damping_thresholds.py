@@ -113,7 +113,10 @@ families = {}
 for omega, n in sorted(set(wanted) | {(cfg.study_omega, 3), (cfg.study_omega, 4)}):
     found = symmetric_orbits(section4(omega), n, steps_per_period=N)
     families[omega, n] = [o for o in found if o.stable]
-    print(f"omega = {omega}, {n}T: elliptic at", [np.round(o.on_axis(), 4).tolist() for o in families[omega, n]])
+    print(
+        f"omega = {omega}, {n}T: elliptic at",
+        [np.round(o.on_axis(), 4).tolist() for o in families[omega, n]],
+    )
 assert all(len(v) == 1 for v in families.values()), "the table's orbit is not unique"
 
 # %% [markdown]
@@ -141,7 +144,9 @@ rows = {
 checks = {k: [] for k in ("omega", "period", "c_paper", "c_fold", "c_procedure")}
 checks |= {k: [] for k in ("c_procedure_finite_horizon", "procedure_horizon", "c_procedure_strict")}
 checks |= {k: [] for k in ("strict_periods_max", "c_fold_2N", "fold_x", "fold_v", "fold_residual")}
-checks |= {k: [] for k in ("procedure_ratio", "confirm_periods", "below_attracts", "above_no_orbit")}
+checks |= {
+    k: [] for k in ("procedure_ratio", "confirm_periods", "below_attracts", "above_no_orbit")
+}
 checks["above_distance_after"] = []
 for (omega, n), r in rows.items():
     values = (omega, n, PAPER[omega, n], r.fold.value, r.procedure.threshold)
@@ -192,7 +197,8 @@ out.figure(figures.damping_bifurcation(rows, PAPER), "damping_bifurcation")
 study = damping_vs_period(section4(cfg.study_omega), cfg.period_max, steps_per_period=N)
 print(
     f"{study.periods.size} families; power law: slope {study.slope:.2f} (claim -1), rms log "
-    f"residual {study.power_rms:.2f}; exponential: rate {study.rate:.3f}, rms {study.exponential_rms:.2f}"
+    f"residual {study.power_rms:.2f}; "
+    f"exponential: rate {study.rate:.3f}, rms {study.exponential_rms:.2f}"
 )
 out.table(
     "damping_vs_period",
@@ -230,16 +236,25 @@ for n in (3, 4):
     start = critical_damping(section4(cfg.study_omega), n, orbit.points[0], steps_per_period=N)
     for stop in cfg.fold_range:
         curve = fold_curve(start, stop, step=step)
-        table += [(n, w, fd.value, *fd.point) for w, fd in zip(curve.omegas, curve.folds, strict=True)]
+        table += [
+            (n, w, fd.value, *fd.point) for w, fd in zip(curve.omegas, curve.folds, strict=True)
+        ]
 table = np.unique(np.array(table), axis=0)  # omega = study_omega is in both directions
 for n in (3, 4):
     sel = table[:, 0] == n
     curves[n] = (table[sel, 1], table[sel, 2])
-    print(f"{n}T fold followed over omega in [{table[sel, 1].min():.4f}, {table[sel, 1].max():.4f}]")
+    print(
+        f"{n}T fold followed over omega in [{table[sel, 1].min():.4f}, {table[sel, 1].max():.4f}]"
+    )
 columns = ("period", "omega", "c_fold", "x", "v")
-out.table("fold_curves", {k: table[:, i].astype(int) if k == "period" else table[:, i] for i, k in enumerate(columns)})
+out.table(
+    "fold_curves",
+    {k: table[:, i].astype(int) if k == "period" else table[:, i] for i, k in enumerate(columns)},
+)
 (orbit3,) = families[cfg.study_omega, 3]
-branch3 = continue_orbit(orbit3, "omega", cfg.end_omega_max, max_step=0.05, bounds=(1.2, cfg.end_omega_max))
+branch3 = continue_orbit(
+    orbit3, "omega", cfg.end_omega_max, max_step=0.05, bounds=(1.2, cfg.end_omega_max)
+)
 end3 = branch3.folds[0]
 centre = central_orbit(section4(end3.value), steps_per_period=N)
 print(

@@ -64,8 +64,8 @@ import math
 import numpy as np
 
 from pullin import AtlasSpec, AttractorMapper, Params, a_alpha, safety_atlas
-from pullin.cache import cache_directory
 from pullin.atlas import tile
+from pullin.cache import cache_directory
 from pullin.integrity import erosion_profile
 from pullin.paper import figures_damping as figures
 from pullin.paper.notebook import Outputs, check_parameters
@@ -154,9 +154,14 @@ atlas = safety_atlas(
     scheduler_address=cfg.scheduler_address or None,
     n_workers=cfg.n_workers,
 )
-print(f"atlas: {omegas.size} x {fs.size} tiles, {cfg.atlas_grid}^2 ICs x {cfg.atlas_periods} periods each")
+print(
+    f"atlas: {omegas.size} x {fs.size} tiles, "
+    f"{cfg.atlas_grid}^2 ICs x {cfg.atlas_periods} periods each"
+)
 W, F = np.meshgrid(omegas, fs, indexing="ij")
-out.table("safety_atlas", {"omega": W.ravel(), "f": F.ravel(), **{k: v.ravel() for k, v in atlas.items()}})
+out.table(
+    "safety_atlas", {"omega": W.ravel(), "f": F.ravel(), **{k: v.ravel() for k, v in atlas.items()}}
+)
 fig = figures.safety_atlas(atlas, omegas, fs, f_exist, cfg.atlas_grid, cfg.atlas_periods)
 out.figure(fig, "safety_atlas")
 

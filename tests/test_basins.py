@@ -50,7 +50,10 @@ def test_outer_regions_lead_into_the_inner_ellipses(fig7):
             assert np.all(img.fate == 0)
             end = np.column_stack([img.x, img.v])
             inner = np.min(
-                [np.hypot(*((end - c) @ iv.T).T) for c, iv in zip(a.centres, a.inverse, strict=True)],
+                [
+                    np.hypot(*((end - c) @ iv.T).T)
+                    for c, iv in zip(a.centres, a.inverse, strict=True)
+                ],
                 axis=0,
             )
             assert np.all(inner <= 0.5 * a.radius)
@@ -116,7 +119,7 @@ def test_the_discretisation_must_match(fig7):
     """Attractors found at N = 128 cannot label a scan at N = 64 (their capture ellipses are
     the other discretisation's): an error, not a silent mismatch."""
     p, T, three = fig7
-    with pytest.raises(ValueError, match="found with steps_per_period = 128.*integrates with 64"):
+    with pytest.raises(ValueError, match=r"found with steps_per_period = 128.*integrates with 64"):
         AttractorMapper(p, 100, attractors=[T, three], steps_per_period=64)
     X, V = np.meshgrid(np.linspace(-0.3, 0.3, 4), np.linspace(-0.3, 0.3, 4))
     res = AttractorMapper(p, 50, attractors=[T], discover=0).basins_of_attraction(X, V)
@@ -127,7 +130,7 @@ def test_the_discretisation_must_match(fig7):
 
 def test_mapper_at_another_step_finds_and_discovers_its_own_attractors(fig7):
     """At N = 64 the mapper's attractors and the ones discovery adds are found at N = 64."""
-    p, T, _ = fig7
+    p, _, _ = fig7
     mapper = AttractorMapper(p, 200, steps_per_period=64, discover=0)
     assert [a.orbit.steps_per_period for a in mapper.attractors] == [64, 64]
     X, V = np.meshgrid(np.linspace(-0.1, 0.1, 3), np.linspace(-0.1, 0.1, 3))

@@ -7,17 +7,18 @@ from pullin import Fate, Params, bounds, scan
 from pullin.bounds import (
     Verdict,
     a_alpha,
+    a_alpha_printed,
     free_period,
     pull_in_sufficient_lambda,
     range_bound,
     sknw19_lambda_squared,
+    sknw19_printed,
     theorem_2_1,
     upper_amplitude_bound,
 )
 from pullin.integrate import trajectory
 from pullin.model import restoring_force
 from pullin.orbits import find_orbit
-from pullin.bounds import a_alpha_printed, sknw19_printed
 from pullin.pull_in import pull_in_voltage
 from pullin.reference import max_graphene_product, rhs
 

@@ -6,8 +6,7 @@ import shutil
 import numpy as np
 import pytest
 
-from pullin import Params, scan
-from pullin import _deps
+from pullin import Params, _deps, scan
 from pullin.cache import cache_key, cached, cached_result, code_version, is_cached
 
 
@@ -52,7 +51,9 @@ def test_a_result_comes_back_as_the_same_dataclass(tmp_path):
 def test_the_key_covers_exactly_the_modules_a_result_depends_on():
     """A scan's entry depends on the integrator, the fates and the model, not on the widgets,
     the basins or the paper's tooling: an edit there keeps it."""
-    files = {p.relative_to(_deps.PACKAGE_DIR).as_posix() for p in _deps.closure(["pullin.integrate"])}
+    files = {
+        p.relative_to(_deps.PACKAGE_DIR).as_posix() for p in _deps.closure(["pullin.integrate"])
+    }
     assert {"integrate/kernels.py", "integrate/schemes.py", "fates.py", "model.py"} <= files
     assert not any(f.startswith(("widgets/", "paper/")) or f == "basins.py" for f in files)
     assert "basins.py" in {p.name for p in _deps.closure(["pullin.basins"])}
@@ -68,7 +69,9 @@ def test_an_edit_of_a_dependency_invalidates_and_an_edit_elsewhere_does_not(tmp_
         return _deps.digest(_deps.closure(["pullin.integrate"], package), [])
 
     before = digest()
-    (package / "widgets" / "base.py").write_text("# an edit\n" + (package / "widgets" / "base.py").read_text())
+    (package / "widgets" / "base.py").write_text(
+        "# an edit\n" + (package / "widgets" / "base.py").read_text()
+    )
     assert digest() == before
     (package / "fates.py").write_text((package / "fates.py").read_text() + "\n# an edit\n")
     assert digest() != before

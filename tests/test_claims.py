@@ -36,7 +36,10 @@ def damping(omega: float, n: int) -> dict:
 def test_the_paper_over_ours_ratios_of_notebook_06():
     """'paper/ours = 0.67 (fold and procedure) to 0.70 (strict) for 7T, and 0.73 for 10T'."""
     text = (ROOT / "notebooks" / "06_damping_thresholds.py").read_text()
-    assert "paper/ours = 0.67 (fold and\n# procedure) to 0.70 (strict) for 7T, and 0.73 for 10T" in text
+    assert (
+        "paper/ours = 0.67 (fold and\n# procedure) to 0.70 (strict) for 7T, and 0.73 for 10T"
+        in text
+    )
     seven, ten = damping(1.21, 7), damping(1.21, 10)
     for key in ("c_fold", "c_procedure"):
         assert round(seven["c_paper"] / seven[key], 2) == 0.67
@@ -54,7 +57,9 @@ def test_the_damping_table_of_the_readme():
         cells = [c.strip() for c in line.strip("|").split("|")]
         omega, n = float(cells[0]), int(cells[1].rstrip("T"))
         d = damping(omega, n)
-        for text, key in zip(cells[2:6], ("c_paper", "c_fold", "c_procedure", "c_procedure_strict"), strict=True):
+        for text, key in zip(
+            cells[2:6], ("c_paper", "c_fold", "c_procedure", "c_procedure_strict"), strict=True
+        ):
             printed = float(text)
             digits = len(text.split("e")[0].replace(".", "").lstrip("0"))
             assert d[key] == pytest.approx(printed, rel=0.6 * 10 ** (1 - digits)), (line, key)

@@ -178,5 +178,5 @@ def test_rule_descriptions_and_overrides(paper):
     rule = fate_rule(paper)
     assert rule.pull_in_x == VELOCITY_PULL_IN_X and "velocity certificate" in rule.describe()
     assert fate_rule(paper, pull_in_x=0.99).restoring_max == pytest.approx(0.5, rel=1e-6)
-    with pytest.raises(TypeError, match="pullin.Params"):
+    with pytest.raises(TypeError, match=r"pullin\.Params"):
         fate_rule((0.5, 0.01))

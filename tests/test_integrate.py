@@ -53,7 +53,10 @@ def test_convergence_order_matches_the_scheme(paper, scheme, alpha):
     p = paper.replace(alpha=alpha)
     ref = dop853_sections(p, 0.1, 0.0, 20, rtol=1e-13, atol=1e-15)[-1]
     steps = [16, 32, 64] if SCHEME_ORDER[scheme] == 6 else [32, 64, 128]
-    err = [np.abs(image(p, (0.1, 0.0), 20, steps_per_period=n, scheme=scheme) - ref).max() for n in steps]
+    err = [
+        np.abs(image(p, (0.1, 0.0), 20, steps_per_period=n, scheme=scheme) - ref).max()
+        for n in steps
+    ]
     orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
     assert_allclose(orders, SCHEME_ORDER[scheme], atol=0.15)
 
@@ -62,7 +65,9 @@ def test_order_four_on_a_section_4_orbit_that_never_crosses_the_kink(paper):
     """From (0.03, 0) the section-4 orbit stays in x in [0.030, 0.066]: h is smooth along it
     (x > 0), and the default scheme shows its order 4 at alpha = 0.5 too."""
     ref = dop853_sections(paper, 0.03, 0.0, 20, rtol=1e-13, atol=1e-15)[-1]
-    err = [np.abs(image(paper, (0.03, 0.0), 20, steps_per_period=n) - ref).max() for n in (16, 32, 64)]
+    err = [
+        np.abs(image(paper, (0.03, 0.0), 20, steps_per_period=n) - ref).max() for n in (16, 32, 64)
+    ]
     assert_allclose(np.log2(np.array(err[:-1]) / np.array(err[1:])), 4.0, atol=0.2)
 
 
@@ -74,7 +79,9 @@ def test_order_is_reduced_on_orbits_that_cross_the_kink(paper):
     orders = []
     for ic, _ in CROSSING:
         ref = dop853_sections(paper, *ic, 50, rtol=1e-13, atol=1e-15)[-1]
-        e32, e256 = (np.abs(image(paper, ic, 50, steps_per_period=n) - ref).max() for n in (32, 256))
+        e32, e256 = (
+            np.abs(image(paper, ic, 50, steps_per_period=n) - ref).max() for n in (32, 256)
+        )
         orders.append(math.log(e32 / e256) / math.log(8))
     assert all(1.8 <= p <= 4.8 for p in orders), orders
     assert np.mean(orders) >= 2.4, orders
@@ -251,7 +258,9 @@ def test_the_step_must_resolve_the_natural_period():
     assert_allclose([float(res.x), float(res.v)], ref, atol=1e-5)
     fast = Params(0.5, 0.01, 0.3, 40.0)  # the other end: the forcing is resolved by N alone
     res = scan(fast, 0.05, 0.0, 100)
-    assert_allclose([float(res.x), float(res.v)], dop853_sections(fast, 0.05, 0.0, 100)[-1], atol=1e-9)
+    assert_allclose(
+        [float(res.x), float(res.v)], dop853_sections(fast, 0.05, 0.0, 100)[-1], atol=1e-9
+    )
 
 
 def test_an_interrupt_lands_within_a_second_of_work(tmp_path):

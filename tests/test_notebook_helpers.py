@@ -142,7 +142,12 @@ def test_outputs_declares_writes_and_checks(tmp_path):
     manifest = out.finish()
     assert sorted(manifest["files"]) == ["f.pdf", "f.png", "t.csv"]
     assert read_table(tmp_path / "t.csv")["a"].tolist() == [1.0, 2.5]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.pdf", "f.png", "nb.manifest.json", "t.csv"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "f.pdf",
+        "f.png",
+        "nb.manifest.json",
+        "t.csv",
+    ]
 
 
 def test_a_run_that_fails_before_finish_changes_nothing(tmp_path):

@@ -168,7 +168,9 @@ def test_an_unknown_profile_lists_the_profiles(capsys):
         ["make", "-n", "figures", "PROFILE=bogus"], cwd=ROOT, capture_output=True, text=True
     )
     assert out.returncode != 0
-    assert "PROFILE=bogus is unknown" in out.stderr and "paper" in out.stderr and "quick" in out.stderr
+    assert (
+        "PROFILE=bogus is unknown" in out.stderr and "paper" in out.stderr and "quick" in out.stderr
+    )
     assert set(profiles()) >= {"paper", "quick"}
 
 

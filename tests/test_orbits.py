@@ -160,7 +160,9 @@ def test_no_central_orbit_when_every_start_pulls_in(paper, f):
     """f = 5 or 10 (inside Params' range): the averaged field has no equilibrium in [0, 1), so
     there is no central orbit, and the error says so with the parameters (a Newton from the
     old fixed guess (0.03, 0) found an orbit at x = -2.78 for f = 5)."""
-    with pytest.raises(OrbitNotFound, match=rf"no central T orbit at Params\(.*f={f}.*no equilibrium in \[0, 1\)"):
+    with pytest.raises(
+        OrbitNotFound, match=rf"no central T orbit at Params\(.*f={f}.*no equilibrium in \[0, 1\)"
+    ):
         central_orbit(paper.replace(f=f))
 
 

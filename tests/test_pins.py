@@ -149,7 +149,12 @@ FOLDS = [
 def test_fold_dampings(omega, n, point, c_fold, tolerance):
     start = (point[0] * 1.001, point[1])  # Newton from near the fold, not on it
     fold = locate_fold(
-        section4(omega), n, "c", start, c_fold * 1.01, steps_per_period=steps("06_damping_thresholds")
+        section4(omega),
+        n,
+        "c",
+        start,
+        c_fold * 1.01,
+        steps_per_period=steps("06_damping_thresholds"),
     )
     pin(fold.value, c_fold, tolerance)
     assert fold.point == pytest.approx(point, abs=2e-4)

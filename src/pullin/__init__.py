@@ -30,7 +30,7 @@ run_ensemble         the driver behind them, with a per-chunk hook (``EnsembleSt
 
 Periodic orbits (``pullin.orbits``)
 ===================================
-find_orbit           an nT orbit by multiple-shooting Newton (a ``PeriodicOrbit``, its ``OrbitKind``)
+find_orbit           an nT orbit by multiple-shooting Newton (a ``PeriodicOrbit``, ``OrbitKind``)
 central_orbit        the central T orbit, continued from the averaged equilibrium near rest
 symmetric_orbits     every symmetric nT orbit of the c = 0 map
 continue_orbit       a branch in c or omega, through folds (a ``Branch``)

@@ -109,7 +109,9 @@ def a_alpha_printed(alpha: float) -> float:
     loses every digit as alpha -> 0 (``a_alpha`` is the same function without the
     cancellation); alpha > 0."""
     if not alpha > 0 or not math.isfinite(alpha):
-        raise ValueError(f"alpha = {alpha} is out of range: 0 < alpha < inf (eq. 3.3 divides by it)")
+        raise ValueError(
+            f"alpha = {alpha} is out of range: 0 < alpha < inf (eq. 3.3 divides by it)"
+        )
     mu = math.sqrt(4 * alpha * alpha - 4 * alpha + 9)
     return (
         (2 * alpha + 3 - mu) * (5 - 2 * alpha + mu) * (6 * alpha - 3 + mu) ** 2 / (4096 * alpha**3)

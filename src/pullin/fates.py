@@ -76,9 +76,7 @@ class FateRule:
     def describe(self) -> str:
         """One line: which rule labels PULL_IN here, and why it is a proof."""
         if self.proof == "trap":
-            return (
-                f"PULL_IN once x >= {self.pull_in_x:.6g} with v >= 0 (a trap: V never vanishes)"
-            )
+            return f"PULL_IN once x >= {self.pull_in_x:.6g} with v >= 0 (a trap: V never vanishes)"
         return (
             f"PULL_IN once x >= {self.pull_in_x:.6g}, v >= 0 and v^2 >= 2 ({self.restoring_max:.4g}"
             f" + {self.damping:.4g} v)(1 - x) (the velocity certificate: V vanishes)"
@@ -92,9 +90,7 @@ def _max_restoring_force(params: Params, lo: float) -> float:
     candidates = [lo, 1.0]
     roots = np.roots([3 * k, -2 * alpha, 1.0]) if k != 0 else ([1 / (2 * alpha)] if alpha else [])
     candidates += [float(r.real) for r in np.atleast_1d(roots) if abs(np.imag(r)) < 1e-14]
-    values = [
-        float(restoring_force(np.float64(x), alpha, k)) for x in candidates if lo <= x <= 1.0
-    ]
+    values = [float(restoring_force(np.float64(x), alpha, k)) for x in candidates if lo <= x <= 1.0]
     return max(0.0, max(values)) * (1 + 1e-12) + 1e-15
 
 

@@ -67,8 +67,7 @@ def sknw19_check(
     rtol 1e-11) squared."""
     alphas = np.asarray(alphas, dtype=float)
     sim = [
-        pull_in_voltage(a, 0.0, omega, periods=periods, lam_max=lam_max, grid=grid, rtol=1e-11)
-        ** 2
+        pull_in_voltage(a, 0.0, omega, periods=periods, lam_max=lam_max, grid=grid, rtol=1e-11) ** 2
         for a in alphas
     ]
     return SKNW19Check(

@@ -1,6 +1,7 @@
-"""Simulated pull-in from rest (the dynamic pull-in voltage): the fate of x(0) = x'(0) = 0 under V = lambda (1 + delta cos wt)
-and the smallest voltage lambda at which it pulls in, the numbers the analytic bounds of
-sections 2-3 (SKNW19, Theorem 3.1, the pull-in lemma) are compared with."""
+"""Simulated pull-in from rest (the dynamic pull-in voltage): the fate of x(0) = x'(0) = 0
+under V = lambda (1 + delta cos wt) and the smallest voltage lambda at which it pulls in, the
+numbers the analytic bounds of sections 2-3 (SKNW19, Theorem 3.1, the pull-in lemma) are
+compared with."""
 
 from __future__ import annotations
 

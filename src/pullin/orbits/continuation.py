@@ -374,8 +374,8 @@ def fold_curve(
     """Follow a fold of nT orbits in c (``fold.parameter == 'c'``) through omega from
     fold.params.omega to ``stop``: Newton on the augmented system at each omega from the
     previous fold, at the fold's own steps per period and scheme, the omega step halved on
-    failure (down to ``min_step``) and regrown after success. Returns the omegas reached and their folds; it ends where the fold cannot be
-    continued (the family dies, or c* reaches 0).
+    failure (down to ``min_step``) and regrown after success. Returns the omegas reached and
+    their folds; it ends where the fold cannot be continued (the family dies, or c* reaches 0).
 
     Parameters
     ----------
@@ -419,9 +419,7 @@ def fold_curve(
     return FoldCurve(np.array(omegas), tuple(folds))
 
 
-def follow(
-    orbit: PeriodicOrbit, parameter: str, value: float, *, steps: int = 8
-) -> PeriodicOrbit:
+def follow(orbit: PeriodicOrbit, parameter: str, value: float, *, steps: int = 8) -> PeriodicOrbit:
     """The orbit continued to ``parameter`` = ``value`` by natural continuation: Newton at
     ``steps`` equally spaced values from the orbit's own, each from the previous orbit (at the
     orbit's steps per period and scheme). For moving a c = 0 orbit to a small damping, where no

@@ -317,7 +317,11 @@ def damping_threshold(
         orbit,
         partner,
         c_values,
-        [Reading(), Reading(horizon=horizon), Reading(radius=1e-3, contraction=30, max_periods=max_periods)],
+        [
+            Reading(),
+            Reading(horizon=horizon),
+            Reading(radius=1e-3, contraction=30, max_periods=max_periods),
+        ],
     )
     check = confirm_fold(fold, orbit, margin=margin, max_periods=max_periods)
     return DampingThreshold(

@@ -82,7 +82,10 @@ def scan_bench(grid: int, periods: int, N: int, N_rk4: int, scipy_sample: int) -
     rule_obj = fate_rule(p)
     t0 = time.perf_counter()
     sp_fate = np.array(
-        [dop853_fate(p, x0[i], v0[i], periods, rule_obj.pull_in_x, rule_obj.escape_x)[0] for i in sample]
+        [
+            dop853_fate(p, x0[i], v0[i], periods, rule_obj.pull_in_x, rule_obj.escape_x)[0]
+            for i in sample
+        ]
     )
     t_scipy = (time.perf_counter() - t0) * n / sample.size
 
@@ -100,7 +103,12 @@ def scan_bench(grid: int, periods: int, N: int, N_rk4: int, scipy_sample: int) -
     for name, t, fr, steps in (
         (f"scan (s6 splitting, N = {N})", t_scan, frac_scan, N),
         (f"numba RK4 loop, parallel (N = {N_rk4})", t_rk4, frac_rk4, N_rk4),
-        (f"scipy DOP853 (x{n // sample.size} from {sample.size})", t_scipy, np.mean(sp_fate == 0), N),
+        (
+            f"scipy DOP853 (x{n // sample.size} from {sample.size})",
+            t_scipy,
+            np.mean(sp_fate == 0),
+            N,
+        ),
     ):
         print(f"   {name:<36}{t:>9.2f}{t / (n * periods * steps) * 1e9:>14.2f}{fr:>10.4f}")
     r_rk4, r_sp = t_rk4 / t_scan, t_scipy / t_scan
@@ -124,7 +132,9 @@ def basin_bench(grid: int, periods: int, N: int) -> bool:
     every bounded trajectory run to the full horizon; the labels must agree."""
     p = SECTION4.replace(c=1e-3)
     early = AttractorMapper(p, periods, discover=0, steps_per_period=N)
-    full = AttractorMapper(p, periods, attractors=early.attractors, discover=0, early=False, steps_per_period=N)
+    full = AttractorMapper(
+        p, periods, attractors=early.attractors, discover=0, early=False, steps_per_period=N
+    )
     xg, vg = np.meshgrid(np.linspace(-0.41, 0.55, grid), np.linspace(-0.41, 0.41, grid))
     early.basins_of_attraction(xg[:1, :4], vg[:1, :4])  # warm up
     t0 = time.perf_counter()

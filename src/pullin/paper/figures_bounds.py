@@ -4,11 +4,10 @@ that computes it: the notebooks call these and write what they return."""
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
-
-from typing import TYPE_CHECKING
 
 from ..bounds import a_alpha, pull_in_sufficient_lambda, sknw19_lambda_squared
 from ..fates import Fate
@@ -36,7 +35,9 @@ def theorem21_verdicts(
         ax, axp = axes[0, col], axes[1, col]
         for r, lam in zip(sub, lams, strict=True):
             for a in (ax, axp):
-                a.axvspan(lam - step / 2, lam + step / 2, color=VERDICT_COLORS[r.verdict.name], lw=0)
+                a.axvspan(
+                    lam - step / 2, lam + step / 2, color=VERDICT_COLORS[r.verdict.name], lw=0
+                )
         ax.plot(lams, [r.x_lower for r in sub], "k-", lw=1.2, label="$x_l$ (root with $V_M$)")
         ax.plot(lams, [r.x_upper for r in sub], "k--", lw=1.2, label="$x_u$ (root with $V_m$)")
         for r, lam in zip(sub, lams, strict=True):
@@ -49,7 +50,9 @@ def theorem21_verdicts(
                     color=STABILITY_COLORS[o.kind == "ELLIPTIC"],
                     solid_capstyle="butt",
                 )
-        lowest = min([o.min_x for r in sub for o in r.orbits] + [np.nanmin([r.x_lower for r in sub])])
+        lowest = min(
+            [o.min_x for r in sub for o in r.orbits] + [np.nanmin([r.x_lower for r in sub])]
+        )
         ax.set_ylim(min(-0.05, lowest - 0.05), 1.02)
         ax.set_title(f"{name}: h = " + titles[name])
         axp.plot(
@@ -222,7 +225,6 @@ def operational_diagrams(panels: dict[str, tuple[OperationalDiagram, str, str]])
     pull-in lemma's curve and the simulated first pull-in voltage at c = 0 and small c.
     ``panels`` maps a name to (diagram, 'alpha' or 'delta' on the x axis, title)."""
     from matplotlib.colors import ListedColormap
-
     from matplotlib.patches import Patch
 
     fig, axes = plt.subplots(1, len(panels), figsize=(12, 4.4), sharey=True, layout="constrained")
@@ -291,5 +293,7 @@ def operational_diagrams(panels: dict[str, tuple[OperationalDiagram, str, str]])
             handles.setdefault(label, h)
     for fate, text in ((Fate.BOUNDED, "bounded from rest"), (Fate.PULL_IN, "pulls in from rest")):
         handles[text] = Patch(fc=FATE_COLORS[fate], alpha=0.35, label=text)
-    fig.legend(list(handles.values()), list(handles), loc="outside lower center", ncols=4, fontsize=7)
+    fig.legend(
+        list(handles.values()), list(handles), loc="outside lower center", ncols=4, fontsize=7
+    )
     return fig

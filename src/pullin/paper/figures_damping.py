@@ -4,14 +4,13 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
 
 from .plotting import STABILITY_COLORS
-
-from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from ..integrity import ErosionProfile
@@ -66,7 +65,9 @@ def damping_vs_period(study: PeriodStudy, paper: dict, omega: float) -> plt.Figu
         lw=1,
         label=f"power law, slope {study.slope:.2f}",
     )
-    ax.loglog(nn, np.exp(study.offset + study.rate * nn), "--", lw=1, label=f"exp({study.rate:.2f} n)")
+    ax.loglog(
+        nn, np.exp(study.offset + study.rate * nn), "--", lw=1, label=f"exp({study.rate:.2f} n)"
+    )
     c0 = cs[ns == 3].max()
     ax.loglog(nn, c0 * 3 / nn, ":", color="k", lw=1, label="c* ~ 1/n (the claim)")
     paper_n = [n for (w, n) in paper if w == omega]
@@ -146,8 +147,13 @@ def integrity_erosion(profile: ErosionProfile, omegas, f_exist: float) -> plt.Fi
         ax.set_title(title)
         ax.set_xlabel("forcing amplitude f")
     axes[0].set_ylabel("GIM (fraction of the grid); IF, LIM (radius)")
-    handles = [Line2D([], [], color=f"C{i}", label=f"$\\omega$ = {w}") for i, w in enumerate(omegas)]
-    handles += [Line2D([], [], color="k", ls=s, label=m) for m, s in (("GIM", "-"), ("IF", "--"), ("LIM", ":"))]
+    handles = [
+        Line2D([], [], color=f"C{i}", label=f"$\\omega$ = {w}") for i, w in enumerate(omegas)
+    ]
+    handles += [
+        Line2D([], [], color="k", ls=s, label=m)
+        for m, s in (("GIM", "-"), ("IF", "--"), ("LIM", ":"))
+    ]
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=7)
     return fig
 

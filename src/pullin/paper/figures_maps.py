@@ -4,12 +4,12 @@ compute them."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import ListedColormap
-
-from typing import TYPE_CHECKING
 
 from ..fates import Fate
 from .plotting import BASIN_COLORS, FATE_COLORS, basin_colors
@@ -196,7 +196,9 @@ def basins_fig7(xs, vs, result: BasinResult, title: str) -> plt.Figure:
         ax.plot(*marker, "o", ms=5, mfc="none", mec="k" if name in ("T", "3T") else "w", mew=1.3)
     handles = [plt.Rectangle((0, 0), 1, 1, fc=col, ec="k", lw=0.5) for col in colors]
     labels = [f"{n} ({fractions[n]:.3f})" for n in names]
-    ax.legend(handles, labels, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1), borderaxespad=0)
+    ax.legend(
+        handles, labels, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1), borderaxespad=0
+    )
     ax.set_xlabel("x(0)")
     ax.set_ylabel("x'(0)")
     ax.set_title(title, fontsize=8)

@@ -279,7 +279,9 @@ def _cell(v, fmt: str) -> str:
     if v is None:
         return ""
     if isinstance(v, (float, np.floating, int, np.integer)) and not isinstance(v, bool):
-        return "" if isinstance(v, (float, np.floating)) and math.isnan(v) else format(float(v), fmt)
+        return (
+            "" if isinstance(v, (float, np.floating)) and math.isnan(v) else format(float(v), fmt)
+        )
     return str(v)
 
 

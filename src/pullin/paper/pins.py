@@ -77,7 +77,10 @@ class StepCheck:
             "at_N": list(self.at_N),
             "at_2N": list(self.at_2N),
             "difference": [abs(a - b) for a, b in zip(self.at_N, self.at_2N, strict=True)],
-            "tolerance": [t.tolerance * (abs(b) if t.relative else 1.0) for t, b in zip(tol, self.at_2N, strict=True)],
+            "tolerance": [
+                t.tolerance * (abs(b) if t.relative else 1.0)
+                for t, b in zip(tol, self.at_2N, strict=True)
+            ],
             "within": [int(p) for p in self.passes],
         }
 

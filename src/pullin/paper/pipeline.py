@@ -27,9 +27,10 @@ from pathlib import Path
 
 from .._extras import require
 
+# the extra's message before any import that needs it
 jupytext, papermill = require("paper", "jupytext", "papermill")
 
-from .notebook import PIPELINE_KEYS, ParameterError, load_yaml
+from .notebook import PIPELINE_KEYS, ParameterError, load_yaml  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[3]
 KERNEL = "pullin"  # installed into .venv by `make env`
@@ -234,9 +235,9 @@ def reproduce(directory: str | os.PathLike, profile: str = "paper") -> list[str]
     differ = sorted(
         name
         for name in ours | theirs
-        if name not in ours or name not in theirs or _digest(figures / name) != _digest(
-            committed / name
-        )
+        if name not in ours
+        or name not in theirs
+        or _digest(figures / name) != _digest(committed / name)
     )
     return differ
 
