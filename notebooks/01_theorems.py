@@ -58,7 +58,7 @@ from pullin import Params
 from pullin.bounds import Verdict
 from pullin.paper import figures_bounds as figures
 from pullin.paper.notebook import Outputs, check_parameters
-from pullin.paper.plotting import apply_style
+from pullin.plotting import apply_style
 from pullin.theorems import check_theorem_2_1, free_period_check, pull_in_lemma_check
 
 cfg = check_parameters(

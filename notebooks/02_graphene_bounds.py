@@ -56,7 +56,7 @@ import numpy as np
 from pullin import graphene
 from pullin.paper import figures_bounds as figures
 from pullin.paper.notebook import Outputs, check_parameters
-from pullin.paper.plotting import apply_style
+from pullin.plotting import apply_style
 
 cfg = check_parameters(
     globals(),

@@ -52,7 +52,7 @@ from pullin.cache import cached_result
 from pullin.integrate.ensemble import section_points
 from pullin.paper import figures_maps as figures
 from pullin.paper.notebook import Outputs, check_parameters
-from pullin.paper.plotting import apply_style
+from pullin.plotting import apply_style
 
 cfg = check_parameters(
     globals(),

@@ -47,48 +47,64 @@ step_grid: int = 30  # initial conditions per axis of the step study
 step_periods: int = 100  # horizon of the step study
 steps: list[int] = [64, 128]  # steps per period of the step study
 steps_per_period: int = 64  # steps per period of the map (the step check below)
-backend: str = "cpu"  # "cpu", or "cuda" to run the scans on a GPU
+stop_regular: bool = True  # stop each start once it is regular (CPU; checked below)
+check_grid: int = 30  # initial conditions per axis of that check, at the full horizon
+backend: str = "cpu"  # "cpu", or "cuda" to run the scans on a GPU (then stop_regular: false)
 
 # %%
 import numpy as np
 
 from pullin import Fate, Params, central_orbit, scan, symmetric_orbits
 from pullin.cache import cached_result
+from pullin.chaos import compare_early_termination
 from pullin.paper import figures_maps as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.paper.pins import TOLERANCES
-from pullin.paper.plotting import apply_style
+from pullin.plotting import apply_style
 
 cfg = check_parameters(
     globals(),
-    ranges={"horizons": (1, 10**6), "step_grid": (2, 4000), "step_periods": (1, 10**6)},
+    ranges={
+        "horizons": (1, 10**6),
+        "step_grid": (2, 4000),
+        "step_periods": (1, 10**6),
+        "check_grid": (2, 4000),
+    },
 )
+cfg.premise(not (cfg.stop_regular and cfg.backend != "cpu"), "stop_regular runs on the CPU only")
 cfg.premise(max(cfg.horizons) <= cfg.periods, f"horizons = {cfg.horizons} exceed periods")
 apply_style()
 out = Outputs(
     cfg.figure_dir,
     "04_amplitudes",
     figures=["amplitude_map", "amplitude_convergence"],
-    tables=["amplitude_convergence", "amplitude_fates"],
+    tables=["amplitude_convergence", "amplitude_fates"]
+    + (["amplitude_early_termination"] if cfg.stop_regular else []),
 )
 p = Params(alpha=cfg.alpha, Vd=cfg.Vd, f=cfg.f, omega=cfg.omega)
 
 
-def amplitude_scan(n, periods, N):
+def amplitude_scan(n, periods, N, stop_regular=False):
     """``scan`` of an n x n grid of the domain (cached on disk under its inputs)."""
     X, V = np.meshgrid(np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n))
-    inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N}
+    inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N, "stop": stop_regular}
     compute = lambda: scan(  # noqa: E731
-        p, X, V, periods, steps_per_period=N, progress=True, backend=cfg.backend
-    )
+        p, X, V, periods, steps_per_period=N, progress=True, backend=cfg.backend,
+        stop_regular=stop_regular,
+    )  # fmt: skip
     return cached_result("amplitude", inputs, compute, code="pullin.integrate")
 
 
 # %% [markdown]
 # ## The map (cached on disk under its parameters and the code version)
+#
+# With `stop_regular` (beyond the paper: notebook 08), a start stops as soon as its orbit is
+# classified regular, on an invariant circle or inside an island, where it stays bounded
+# forever: it keeps the fate BOUNDED and the amplitude reached so far. The next section checks
+# that this changes no fate and moves no amplitude by more than 1e-3.
 
 # %%
-amp = amplitude_scan(cfg.grid, cfg.periods, cfg.steps_per_period)
+amp = amplitude_scan(cfg.grid, cfg.periods, cfg.steps_per_period, cfg.stop_regular)
 fractions = {fate.name: amp.fraction(fate) for fate in Fate}
 print("fractions:", fractions)
 cfg.premise(fractions["BOUNDED"] > 0, "every start of the grid pulls in or escapes")
@@ -100,6 +116,28 @@ xs, vs = np.linspace(*cfg.x_range, cfg.grid), np.linspace(*cfg.v_range, cfg.grid
 title = rf"$\omega$ = {cfg.omega}, c = 0, {cfg.grid}$^2$ ICs, {cfg.periods} periods; "
 fig = figures.amplitude_map(xs, vs, amp.fate, amp.amplitude, T, three, title + "orange: pull-in")
 out.figure(fig, "amplitude_map")
+
+# %% [markdown]
+# ## Early termination against the full horizon
+#
+# On a `check_grid` x `check_grid` grid of the domain at the full horizon, the scan that stops
+# regular starts against the one that runs every start to the end: the stopped starts must all
+# be bounded at the horizon, with an amplitude within 1e-3 of the full one, and every other
+# start identical. (The wall-time ratio is machine-dependent: `make bench` prints it.)
+
+# %%
+if cfg.stop_regular:
+    check = compare_early_termination(
+        p,
+        cfg.check_grid,
+        cfg.periods,
+        x_range=cfg.x_range,
+        v_range=cfg.v_range,
+        steps_per_period=cfg.steps_per_period,
+    )
+    print(check.summary())
+    assert check.wrong_fates == 0 and check.over_tolerance == 0 and check.others_identical
+    out.table("amplitude_early_termination", check.as_table())
 
 # %% [markdown]
 # ## What the picture depends on

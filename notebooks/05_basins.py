@@ -58,7 +58,7 @@ from pullin.cache import cached_result
 from pullin.paper import figures_maps as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.paper.pins import step_check
-from pullin.paper.plotting import apply_style
+from pullin.plotting import apply_style
 
 cfg = check_parameters(
     globals(),

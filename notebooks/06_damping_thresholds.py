@@ -61,7 +61,7 @@ from pullin import Params, central_orbit, continue_orbit, critical_damping, symm
 from pullin.orbits import damping_threshold, damping_vs_period, fold_curve
 from pullin.paper import figures_damping as figures
 from pullin.paper.notebook import Outputs, check_parameters
-from pullin.paper.plotting import apply_style
+from pullin.plotting import apply_style
 
 cfg = check_parameters(
     globals(),

@@ -22,13 +22,14 @@
 #
 # * **Erosion profiles**: the global integrity measure GIM (safe area), the integrity factor IF
 #   (largest disc inside the safe basin) and the local measure LIM (largest disc centred on the
-#   attractor) against the forcing amplitude f for several omega, at c = 0 (the bounded set) and
-#   c = 1e-3 (the T basin and the 3T basin): GIM as a fraction of the grid's area, IF and LIM
-#   as radii in phase-space units (divide by a reference of your choice, e.g. the unforced
-#   value, as the literature does; `integrity_factor(..., reference_radius=...)`);
-# * **A safety atlas**: the safe fraction and the integrity factor over the (omega, f) plane, with
-#   Theorem 3.1's existence bound, computed as dask tasks, one per (omega, f), each cached
-#   (`make bench` times it on 1 and 2 workers).
+#   attractor) against the forcing amplitude f for several omega, at c = 0 (the bounded set and
+#   its regular part, bounded forever) and c = 1e-3 (the T basin and the 3T basin): GIM as a
+#   fraction of the grid's area, IF and LIM as radii in phase-space units (divide by a
+#   reference of your choice, e.g. the unforced value, as the literature does;
+#   `integrity_factor(..., reference_radius=...)`);
+# * **A safety atlas**: the safe fraction, its integrity factor and its regular fraction over the
+#   (omega, f) plane, with Theorem 3.1's existence bound, computed as dask tasks, one per
+#   (omega, f), each cached (`make bench` times it on 1 and 2 workers).
 #
 # The defaults below are the quick profile; `make figures` runs the paper profile.
 
@@ -70,7 +71,7 @@ from pullin.integrity import erosion_profile
 from pullin.paper import figures_damping as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.paper.pins import step_check
-from pullin.paper.plotting import apply_style
+from pullin.plotting import apply_style
 
 cfg = check_parameters(
     globals(),
@@ -107,10 +108,13 @@ print(
 # %% [markdown]
 # ## Erosion profiles
 #
-# Per (omega, f) (`erosion_profile`): the bounded set of the grid at c = 0, and the basins of the
-# T and 3T attractors at c = `basin_c` from the basin mapper (the central T orbit, and the 3T
-# orbit continued from the conservative elliptic one crossing v = 0 inside the grid's x range).
-# A 3T entry of 0 means that no such attractor was found there.
+# Per (omega, f) (`erosion_profile`): the bounded set of the grid at c = 0 and its regular part
+# (notebook 08's REGULAR label: starts on invariant circles or island tori, bounded forever,
+# not only until the horizon), and the basins of the T and 3T attractors at c = `basin_c` from
+# the basin mapper (the central T orbit, and the 3T orbit continued from the conservative
+# elliptic one crossing v = 0 inside the grid's x range). A 3T entry of 0 means that no such
+# attractor was found there. The regular labels were calibrated at omega = 1.3, f = 0.3
+# (`pullin/chaos/CALIBRATION.md`); elsewhere they are the same test, not re-validated.
 
 # %%
 profile = erosion_profile(

@@ -30,10 +30,10 @@
 #   those four within ~3 minutes on 2 cores);
 # * the rotation number about the T point: its plateaus are the island chains, checked against
 #   the orbit finder's chains;
-# * the standard map, on which the indicators are validated (Greene's golden circle);
-# * early termination: `scan_until_regular`, the scan that stops regular starts, against the
-#   full scan (trajectory-periods and the worst amplitude difference; wall times are printed,
-#   not tabulated).
+# * the standard map, on which the indicators are validated (Greene's golden circle).
+#
+# Notebook 04 uses the labels to stop regular starts early (`scan(..., stop_regular=True)`) and
+# checks that against the full scan.
 #
 # The labels need c = 0. The defaults below are the quick profile; `make figures` runs the paper
 # profile.
@@ -57,25 +57,24 @@ line_starts: int = 200  # starts on the line v0 0 across x_range (the rotation p
 chain_periods: list[int] = [3, 5, 7, 8, 11]  # island chains nT to check the plateaus against
 standard_grid: int = 12  # starts per axis on the standard map's torus
 standard_half: int = 10000  # half the iterates of each standard-map orbit
-early_grid: int = 24  # initial conditions per axis of the early-termination check
-early_periods: int = 1000  # its horizon
-steps_per_period: int = 128  # steps per period
+steps_per_period: int = 64  # steps per period (the step check below)
+step_grid: int = 16  # initial conditions per axis of the step check
+step_periods: int = 400  # its horizon
 
 # %%
-import time
-
 import numpy as np
 
-from pullin import Params, central_orbit, scan, symmetric_orbits
+from pullin import Params, central_orbit, symmetric_orbits
 from pullin.cache import cached_result
-from pullin.chaos import classify, scan_until_regular
+from pullin.chaos import classify
 from pullin.chaos.summary import FRACTION_COLUMNS, chain_check, fractions_table, standard_checks
 from pullin.paper import figures_chaos as figures
 from pullin.paper.notebook import Outputs, check_parameters
-from pullin.paper.plotting import apply_style
+from pullin.paper.pins import step_check
+from pullin.plotting import apply_style
 
-counts = ("omegas_grid", "line_starts", "standard_grid", "early_grid")
-horizons = ("omegas_periods", "standard_half", "early_periods")
+counts = ("omegas_grid", "line_starts", "standard_grid", "step_grid")
+horizons = ("omegas_periods", "standard_half", "step_periods")
 ranges = dict.fromkeys(counts, (2, 4000)) | dict.fromkeys(horizons, (10, 10**6))
 cfg = check_parameters(globals(), ranges=ranges | {"chain_periods": (1, 60)})
 apply_style()
@@ -83,7 +82,7 @@ out = Outputs(
     cfg.figure_dir,
     "08_chaos",
     figures=["chaos_map", "chaos_map_omegas", "chaos_bracket", "chaos_rotation", "chaos_standard"],
-    tables=["chaos_fractions", "chaos_chains", "chaos_standard", "chaos_early_termination"],
+    tables=["chaos_fractions", "chaos_chains", "chaos_standard", "chaos_step_check"],
 )
 N = cfg.steps_per_period
 
@@ -162,34 +161,25 @@ print("above 10 digits:", {k: float(np.mean(d > 10)) for k, (_, _, d) in grids.i
 out.figure(figures.standard_validation(grids, std), "chaos_standard")
 
 # %% [markdown]
-# ## Early termination: the scan that stops regular starts
+# ## The step check
 #
-# A start stopped as regular keeps the fate BOUNDED and the amplitude so far: the picture must
-# be the full scan's (every stopped start bounded at the horizon, amplitudes within 1e-3).
+# The labels' fractions on a `step_grid`^2 grid at N and 2N steps per period move by less than
+# their pin (`pullin.paper.pins`): the labels of this notebook do not depend on the step.
 
 # %%
-X, V = np.meshgrid(
-    np.linspace(*cfg.x_range, cfg.early_grid), np.linspace(*cfg.v_range, cfg.early_grid)
+Xs, Vs = np.meshgrid(
+    np.linspace(*cfg.x_range, cfg.step_grid), np.linspace(*cfg.v_range, cfg.step_grid)
 )
-started = time.perf_counter()
-full = scan(p, X, V, cfg.early_periods, steps_per_period=N, progress=False)
-middle = time.perf_counter()
-early = scan_until_regular(p, X, V, cfg.early_periods, steps_per_period=N, progress=False)
-seconds = (middle - started, time.perf_counter() - middle)
-st = early.stopped
-worst = float(np.abs(early.result.amplitude - full.amplitude)[st].max()) if st.any() else 0.0
-changed = int(np.sum(early.result.fate != full.fate))
-out.table(
-    "chaos_early_termination",
-    {"grid": [cfg.early_grid], "periods": [cfg.early_periods], "stopped": [int(st.sum())],
-     "period_ratio": [early.saving], "worst_amplitude_difference": [worst],
-     "fates_changed": [changed]},
-)  # fmt: skip
-print(
-    f"{st.sum()} stopped, {early.saving:.2f}x fewer periods, worst {worst:.1e}, {changed} changed"
-)
-print(f"wall: scan {seconds[0]:.1f} s, early {seconds[1]:.1f} s ({seconds[0] / seconds[1]:.2f}x)")
-cfg.premise(changed == 0 and worst < 1e-3, "early termination changed the picture")
+
+
+def fractions_at(n):
+    res = classify(p, Xs, Vs, cfg.step_periods, steps_per_period=n, progress=False)
+    return {"REGULAR": res.fractions()["REGULAR"], "bounded": float(np.mean(res.fate == 0))}
+
+
+steps = step_check(fractions_at, N, {"REGULAR": "regular_fraction", "bounded": "regular_fraction"})
+out.table("chaos_step_check", steps.table())
+assert all(steps.passes), steps
 
 # %%
 manifest = out.finish()
@@ -197,6 +187,10 @@ print("\n".join(manifest["files"]))
 
 # %% [markdown]
 # ## Explore (interactive sessions only)
+#
+# The label map for any parameters at c = 0 (the "chaos" view: REGULAR, CHAOTIC, UNDECIDED,
+# PULL_IN); the readout under the mouse and a click give a start's digits, rotation number
+# and MEGNO. Drag a box to zoom into the chaotic layer.
 
 # %% tags=["explorer"]
 if cfg.interactive:
@@ -204,4 +198,7 @@ if cfg.interactive:
 
     from pullin.widgets import MapExplorer
 
-    display(MapExplorer(p, x_range=cfg.x_range, v_range=cfg.v_range, quantity="amplitude"))
+    explorer = MapExplorer(
+        p, x_range=cfg.x_range, v_range=cfg.v_range, quantity="chaos", steps_per_period=N
+    )
+    display(explorer)

@@ -225,6 +225,21 @@ def test_early_termination_keeps_the_full_scan_picture(p13):
         assert_array_equal(getattr(never.result, name), getattr(ref, name), err_msg=name)
 
 
+def test_scan_stops_regular_starts_on_request_and_only_where_it_can(p13):
+    """``scan(..., stop_regular=True)`` is ``scan_until_regular``'s picture; it refuses a GPU
+    backend and damping (no invariant circles) with the reason."""
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 10), np.linspace(-0.4, 0.4, 10))
+    fast = scan(p13, X, V, 600, stop_regular=True, progress=False)
+    early = scan_until_regular(p13, X, V, 600, progress=False)
+    for name in ("fate", "exit_period", "amplitude", "x", "v"):
+        assert_array_equal(getattr(fast, name), getattr(early.result, name), err_msg=name)
+    assert fast.work_periods == early.result.work_periods < scan(p13, X, V, 600).work_periods
+    with pytest.raises(ValueError, match="stop_regular runs on the CPU only"):
+        scan(p13, X, V, 600, stop_regular=True, backend="cuda")
+    with pytest.raises(ValueError, match="needs c = 0"):
+        scan(p13.replace(c=1e-3), X, V, 600, stop_regular=True)
+
+
 def test_compare_early_termination_reports_ratios_and_the_worst_difference(p13):
     check = compare_early_termination(p13, 12, 600)
     assert check.starts == 144 and check.wrong_fates == 0 and check.others_identical

@@ -13,7 +13,7 @@ from pullin.paper.notebook import (
     load_yaml,
     read_table,
 )
-from pullin.paper.plotting import save_figure
+from pullin.plotting import save_figure
 
 
 def _namespace(**values):

@@ -8,7 +8,8 @@ import pytest
 from matplotlib.backend_bases import MouseButton, MouseEvent
 from numpy.testing import assert_allclose, assert_array_equal
 
-from pullin import AttractorMapper, Fate, Params, find_orbit, scan, section_orbits
+from pullin import AttractorMapper, Fate, Params, central_orbit, find_orbit, scan, section_orbits
+from pullin.chaos import Chaos
 from pullin.integrate.ensemble import section_points
 from pullin.orbits import OrbitKind, recurrence_period
 from pullin.widgets import BoundsExplorer, Debouncer, MapExplorer, SectionExplorer
@@ -388,3 +389,30 @@ def test_explorers_start_from_a_cached_view_and_say_so(paper):
     assert "paper-scale section (8 orbits, 50 periods) from the cache" in ex.status.value
     ex.controls["periods"].value = 30
     assert len(ex.section_points) <= 4 * 31 and "from the cache" not in ex.status.value
+
+
+def test_the_chaos_view_labels_regular_and_chaotic_starts_and_reports_them(paper):
+    """The map explorer's "chaos" view (c = 0): every pixel a ``Chaos`` label in its colour,
+    the readout and a click report the digits and rotation number; at c > 0 a clear error."""
+    ex = MapExplorer(paper, resolution=12, periods=400, quantity="chaos")
+    assert ex.error is None and ex.names == tuple(c.name for c in Chaos)
+    labels = {ex.names[int(k)] for k in np.unique(ex.data)}
+    assert {"REGULAR", "PULL_IN"} <= labels
+    centre = central_orbit(paper).points[0]
+    _click(ex, centre[0] + 0.02, centre[1])  # on an invariant circle round the T point
+    assert "REGULAR:" in ex.launch_report and "digits, rotation 0." in ex.launch_report
+    _mouse(ex, "motion_notify_event", 0.52, 0.38)
+    assert ex.canvas._message.splitlines()[-1].startswith("[PULL_IN in period")
+    ex.controls["c"].value = 1e-3
+    assert "needs c = 0" in ex.error
+
+
+def test_a_click_on_the_conservative_section_reports_digits_and_rotation(section):
+    """60 periods are too few to tell (UNDECIDED, with its indicators); 400 say REGULAR."""
+    centre = next(o for o in section.overlaid[1] if o.stable).points[0]
+    section.launch(centre[0] + 0.02, centre[1])
+    assert "UNDECIDED: " in section.launch_reports[-1]
+    assert "digits, rotation 0." in section.launch_reports[-1]
+    section.controls["periods"].value = 400
+    assert "REGULAR: " in section.launch_reports[-1]
+    section.controls["periods"].value = 60

@@ -12,4 +12,6 @@ step_grid: 150
 step_periods: 1000
 steps: [64, 128, 256]
 steps_per_period: 64
+stop_regular: true
+check_grid: 150
 backend: cpu

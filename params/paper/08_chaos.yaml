@@ -14,6 +14,6 @@ line_starts: 1000
 chain_periods: [3, 5, 7, 8, 11]
 standard_grid: 20
 standard_half: 10000
-early_grid: 100
-early_periods: 5000
-steps_per_period: 128
+steps_per_period: 64
+step_grid: 40
+step_periods: 2000

@@ -12,4 +12,6 @@ step_grid: 30
 step_periods: 100
 steps: [64, 128]
 steps_per_period: 64
+stop_regular: true
+check_grid: 30
 backend: cpu

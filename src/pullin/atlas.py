@@ -1,11 +1,13 @@
 """The pull-in safety atlas: over a plane of forcing (omega, f), the safe (bounded, not pulled
-in) fraction of a grid of initial conditions and its integrity factor, each (omega, f) a task
+in) fraction of a grid of initial conditions and its integrity factor (at c = 0 also those of
+its regular part, bounded forever: ``pullin.chaos``), each (omega, f) a task
 run on ``dask.distributed`` (a LocalCluster by default, or an existing scheduler). Every tile's
 result is cached on disk and written atomically (``pullin.cache``), so a killed run resumes
 where it stopped: a rerun computes only the missing tiles."""
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,10 +18,21 @@ from numpy.typing import ArrayLike
 
 from ._extras import require
 from .cache import cache_path, cached
+from .chaos.classify import Chaos, classify
 from .fates import Fate
 from .integrate.ensemble import scan
 from .integrity import gim, integrity_factor
 from .model import Params
+from .orbits.shooting import OrbitNotFound, central_orbit
+
+ATLAS_KEYS = (
+    "safe_fraction",
+    "integrity_radius",
+    "pull_in_fraction",
+    "escaped_fraction",
+    "regular_fraction",
+    "regular_integrity_radius",
+)
 
 
 @dataclass(frozen=True)
@@ -44,7 +57,9 @@ def tile(
     spec: AtlasSpec, omega: float, f: float, cache_dir: str, threads: int | None = None
 ) -> dict[str, float]:
     """One (omega, f): safe fraction (GIM over the grid), raw integrity factor, pull-in and
-    escape fractions; cached under cache_dir. ``threads`` caps numba's threads in this task
+    escape fractions; at c = 0 the regular fraction and its integrity factor too
+    (``classify``; NaN where there is no central T orbit to measure rotation about). Cached
+    under cache_dir. ``threads`` caps numba's threads in this task
     (None: numba's default, all cores)."""
     if threads is not None:
         numba.set_num_threads(int(threads))
@@ -54,13 +69,31 @@ def tile(
         xs = np.linspace(*spec.x_range, spec.grid)
         vs = np.linspace(*spec.v_range, spec.grid)
         X, V = np.meshgrid(xs, vs)
-        res = scan(p, X, V, spec.periods, steps_per_period=spec.steps_per_period, progress=False)
+        N = spec.steps_per_period
+        regular = None
+        if spec.c == 0:
+            try:
+                centre = central_orbit(p, steps_per_period=N).points[0]
+            except OrbitNotFound:
+                centre = None
+            if centre is not None:
+                chaos = classify(
+                    p, X, V, spec.periods, steps_per_period=N, center=centre, progress=False
+                )
+                regular = chaos.label == Chaos.REGULAR
+                res = chaos.as_scan()
+        if regular is None:
+            res = scan(p, X, V, spec.periods, steps_per_period=N, progress=False)
         safe = res.fate == Fate.BOUNDED
         return {
             "safe_fraction": gim(safe, xs, vs),
             "integrity_radius": integrity_factor(safe, xs, vs),
             "pull_in_fraction": res.fraction(Fate.PULL_IN),
             "escaped_fraction": res.fraction(Fate.ESCAPED),
+            "regular_fraction": math.nan if regular is None else gim(regular, xs, vs),
+            "regular_integrity_radius": (
+                math.nan if regular is None else integrity_factor(regular, xs, vs)
+            ),
         }
 
     stored = cached("atlas", _inputs(spec, omega, f), compute, code=__name__, directory=cache_dir)
@@ -110,7 +143,8 @@ def safety_atlas(
     Returns
     -------
     dict of 2-d arrays
-        safe_fraction, integrity_radius, pull_in_fraction, escaped_fraction.
+        ``ATLAS_KEYS``: safe_fraction, integrity_radius, pull_in_fraction, escaped_fraction,
+        regular_fraction, regular_integrity_radius (the last two NaN at c > 0).
     """
     (distributed,) = require("paper", "dask.distributed")
     Client, LocalCluster = distributed.Client, distributed.LocalCluster
@@ -137,7 +171,4 @@ def safety_atlas(
             if cluster is not None:
                 cluster.close()
     results = [[tile(spec, w, f, cache_dir) for f in fs] for w in omegas]
-    return {
-        key: np.array([[r[key] for r in row] for row in results])
-        for key in ("safe_fraction", "integrity_radius", "pull_in_fraction", "escaped_fraction")
-    }
+    return {key: np.array([[r[key] for r in row] for row in results]) for key in ATLAS_KEYS}

@@ -17,6 +17,7 @@ factor set by the domain."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +25,7 @@ from numpy.typing import ArrayLike
 from scipy.ndimage import distance_transform_edt
 
 from .basins import AttractorMapper
+from .chaos.classify import Chaos, classify
 from .fates import Fate
 from .integrate.ensemble import scan
 from .model import Params
@@ -159,8 +161,11 @@ def lim(
 class ErosionProfile:
     """Erosion profiles of the safe sets of one device over forcing (omega, f), the columns of
     ``EROSION_COLUMNS`` per (omega, f): GIM, IF and LIM of the bounded set at c = 0 (LIM about
-    the central T orbit), and of the T and 3T basins at c = ``basin_c`` (LIM: the smallest over
-    the attractor's points inside the grid; 0 where the attractor is not found)."""
+    the central T orbit) and of its regular part (``pullin.chaos.classify``: the starts on
+    invariant circles or island tori, bounded forever; NaN where there is no central T orbit
+    to measure rotation about), and of the T and 3T basins at c = ``basin_c`` (LIM: the
+    smallest over the attractor's points inside the grid; 0 where the attractor is not
+    found)."""
 
     columns: dict
     x_range: tuple[float, float]
@@ -175,6 +180,9 @@ EROSION_COLUMNS = (
     "gim_bounded",
     "if_bounded",
     "lim_bounded",
+    "gim_regular",
+    "if_regular",
+    "lim_regular",
     "gim_T",
     "if_T",
     "lim_T",
@@ -204,7 +212,8 @@ def erosion_profile(
     backend: str = "cpu",
 ) -> ErosionProfile:
     """For each (omega, f): the bounded set of a ``grid``^2 grid after ``bounded_periods``
-    periods at c = 0, and the basins of the T and 3T attractors at c = ``basin_c`` (the
+    periods at c = 0 and its regular part (``classify`` on the CPU; the bounded set alone on
+    the GPU), and the basins of the T and 3T attractors at c = ``basin_c`` (the
     ``AttractorMapper``'s: the central T orbit and the continuation of the c = 0 elliptic 3T
     orbit crossing v = 0 in x_range; no discovery), with their GIM, IF and LIM. ``backend``
     runs the scans and the basin labelling on "cpu" or "cuda"."""
@@ -215,13 +224,28 @@ def erosion_profile(
     for omega in omegas:
         for f in fs:
             p0 = Params(alpha=alpha, Vd=Vd, f=f, omega=omega)
-            safe = scan(p0, X, V, bounded_periods, steps_per_period=N, backend=backend)
-            safe = safe.fate == Fate.BOUNDED
             try:
                 centre = central_orbit(p0, steps_per_period=N).points[0]
-                lim0 = lim(safe, xs, vs, centre) if _inside(centre, xs, vs) else 0.0
             except OrbitNotFound:
-                lim0 = 0.0
+                centre = None
+            regular = None
+            if centre is not None and backend == "cpu":
+                chaos = classify(p0, X, V, bounded_periods, steps_per_period=N, center=centre)
+                safe, regular = chaos.fate == Fate.BOUNDED, chaos.label == Chaos.REGULAR
+            else:
+                scanned = scan(p0, X, V, bounded_periods, steps_per_period=N, backend=backend)
+                safe = scanned.fate == Fate.BOUNDED
+            inside = centre is not None and _inside(centre, xs, vs)
+            sets = {}
+            for name, mask in (("bounded", safe), ("regular", regular)):
+                if mask is None:
+                    sets[name] = (math.nan,) * 3
+                    continue
+                sets[name] = (
+                    gim(mask, xs, vs),
+                    integrity_factor(mask, xs, vs),
+                    lim(mask, xs, vs, centre) if inside else 0.0,
+                )
             mapper = AttractorMapper(
                 p0.replace(c=basin_c),
                 basin_periods,
@@ -246,9 +270,7 @@ def erosion_profile(
                     )
             t = measures.get("T", (0.0, 0.0, 0.0))
             three = measures.get("3T", (0.0, 0.0, 0.0))
-            rows.append(
-                (omega, f, gim(safe, xs, vs), integrity_factor(safe, xs, vs), lim0, *t, *three)
-            )
+            rows.append((omega, f, *sets["bounded"], *sets["regular"], *t, *three))
     rows = np.array(rows, dtype=float)
     columns = {k: rows[:, i] for i, k in enumerate(EROSION_COLUMNS)}
     return ErosionProfile(columns, tuple(x_range), tuple(v_range), grid, basin_c)

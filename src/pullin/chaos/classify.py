@@ -130,6 +130,17 @@ class ChaosResult:
         """The rotation number about z* (turns per period) at the final horizon."""
         return self.checkpoint_rotation[..., -1]
 
+    def describe(self, index) -> str:
+        """One start's label at the final horizon with its indicators (digits, rotation
+        number, MEGNO), or its fate and exit period: what the explorers report."""
+        label = Chaos(int(self.label[index]))
+        if label in (Chaos.PULL_IN, Chaos.ESCAPED):
+            return f"{label.name} in period {int(self.exit_period[index])}"
+        return (
+            f"{label.name}: {self.digits[index]:.1f} digits, rotation "
+            f"{self.rotation[index]:.6f}, MEGNO {self.megno[index]:.2f}"
+        )
+
     def counts(self, horizon: int | None = None) -> dict[str, int]:
         """How many starts carry each label at ``horizon`` (default: the last)."""
         lab = self.label_at(horizon)

@@ -3,8 +3,9 @@ as soon as it is regular enough that its fate and amplitude at the horizon are s
 
 A stopped start keeps the fate BOUNDED and the amplitude max |x| reached so far. The kernel is
 ``scan``'s (``period_of_tile`` itself) plus the streamed WB sums, the quarter maxima and one
-atan2 per period: ~1.02-1.05x scan's cost per period, no tangent. A start may stop at a
-checkpoint N of a ladder of steps 2^(1/4) from 200 periods (``stop_ladder``) when
+atan2 per period, no tangent: 1.02-1.05x scan's cost per period at N = 128, 1.2x at N = 64. A
+start may stop at a checkpoint N of a ladder of steps 2^(1/4) from 200 periods
+(``stop_ladder``) when
 
 * min(dig_x, dig_rot) > STOP_DIGITS at N and at the checkpoint two below (N / sqrt 2): the
   REGULAR digits test with the same persistence in time as ``classify``'s (whose sqrt 2 ladder
@@ -22,21 +23,29 @@ checkpoint N of a ladder of steps 2^(1/4) from 200 periods (``stop_ladder``) whe
   largest deficit is ~8 (gap/2)^2 < 2.5e-4. On an island of a low-order chain (rot locked to
   m/q, q < LOCK_Q[0]: the 3T, 5T, 7T, 8T islands, 30 % of the stops) its own rotation about
   the island centre is unknown here: the quarters must agree within ISLAND_SPREAD and must not
-  rise or fall monotonically (a drift).
+  rise or fall monotonically (a drift). ISLAND_SPREAD is 1e-5: at 5e-5 two of the 157 816
+  stops of the 500 x 500 grid were sticky chaotic orbits at the 5T chain (rotation 3/5, 7.3
+  digits, MEGNO rising past 5 after 4000 periods) whose amplitude still grew by 1.5e-3 and
+  1.8e-3.
 
 Measured on Fig. 3's domain at 5000 periods, against ``scan`` (trajectory-periods):
 
     grid       rule                     saving   stopped   worst |d amp|   fates changed
     100 x 100  CALIBRATION.md section 6      3.12x     6206       5.8e-4           0
     200 x 200  CALIBRATION.md section 6      3.12x    25153       7.3e-4           0
-    100 x 100  this module's defaults   3.27x     6202       3.2e-4           0
-    200 x 200  this module's defaults   3.27x    25075       4.2e-4           0
+    100 x 100  island spread 5e-5       3.27x     6202       3.2e-4           0
+    200 x 200  island spread 5e-5       3.27x    25075       4.2e-4           0
+    500 x 500  island spread 5e-5       3.26x   157816       1.8e-3           0 (2 > 1e-3)
+    500 x 500  island spread 3e-5       3.10x                1.5e-3           0 (1 > 1e-3)
+    500 x 500  this module's defaults   2.73x                5.4e-4           0
+    500 x 500  defaults, 5e-6           2.53x                5.4e-4           0
 
+(N = 64 for the 500 x 500 rows, 128 for the others.)
 In wall time, on a shared 2-core machine (``compare_early_termination``, scan and this run
-back to back): 2.9-3.3x on 100 x 100 and 2.7-2.9x on 200 x 200 (CPU time 3.0-3.3x and
-2.8-2.9x); repeated runs of one scan vary by 10-20 % there. Looser settings trade margin for
-periods: ``gap=0.015, island_spread=1e-4`` saves 3.50x with a worst difference of 5.5e-4 on
-200 x 200; ``digits=6.0`` (the REGULAR threshold) saves 3.00x.
+back to back), with island spread 5e-5: 2.9-3.3x on 100 x 100 and 2.7-2.9x on 200 x 200 at
+N = 128, 3.19x on 500 x 500 at N = 64; repeated runs of one scan vary by 10-20 % there. A
+looser gap test fails on the large grid: ``gap=0.015`` let one start stop 3e-2 short of its
+amplitude on 500 x 500.
 
 ``compare_early_termination`` measures the ratio in wall time on any grid.
 """
@@ -68,7 +77,7 @@ STOP_DIGITS = 5.5  # 5 changed a fate at 5000 periods on 100 x 100 (CALIBRATION.
 PERSIST = 0b101  # the digits test at N and at the checkpoint two below (bits: 0 = this one)
 STOP_SPREAD = 2e-4  # the quarters' max |x| within this of the max (with the gap test)
 STOP_GAP = 0.011  # the largest gap of the N rotation points (a clumped orbit waits)
-ISLAND_SPREAD = 5e-5  # the quarters' agreement on the low-order islands (no gap test there)
+ISLAND_SPREAD = 1e-5  # the quarters' agreement on the low-order islands (no gap test there)
 LOCK_Q = (10, 60)  # the resonance guard's denominators; below LOCK_Q[0]: islands
 LOCK_TOLERANCE = (3.0, 1e-9)  # locked: |rot - p/q| < max(3 10^-dig_rot, 1e-9)
 STOP_MIN = 200  # no stop before this many periods
@@ -267,6 +276,23 @@ class EarlyTerminationCheck:
     @property
     def period_ratio(self) -> float:
         return self.scan_periods / self.early_periods
+
+    def as_table(self) -> dict[str, list]:
+        """The comparison as one table row, without the (machine-dependent) times."""
+        row = {
+            "starts": self.starts,
+            "periods": self.periods,
+            "stopped": self.stopped,
+            "scan_trajectory_periods": self.scan_periods,
+            "early_trajectory_periods": self.early_periods,
+            "period_ratio": self.period_ratio,
+            "wrong_fates": self.wrong_fates,
+            "worst_amplitude_difference": self.worst_amplitude,
+            "tolerance": self.tolerance,
+            "over_tolerance": self.over_tolerance,
+            "others_identical": int(self.others_identical),
+        }
+        return {k: [v] for k, v in row.items()}
 
     def summary(self) -> str:
         return (

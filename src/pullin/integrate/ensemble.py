@@ -279,6 +279,7 @@ def scan(
     escape_x: float | None = None,
     progress: bool | None = None,
     backend: str = "cpu",
+    stop_regular: bool = False,
 ) -> ScanResult:
     """Integrate every initial condition over ``periods`` forcing periods, in parallel.
 
@@ -303,12 +304,37 @@ def scan(
     backend : str
         "cpu" (tiles of trajectories on the cores) or "cuda" (one GPU thread per start, the same
         arithmetic: ``pullin.integrate.cuda``; needs pullin's gpu extra and an NVIDIA GPU).
+    stop_regular : bool
+        At c = 0 only (CPU): stop each start once it is classified regular
+        (``pullin.chaos.scan_until_regular``): it keeps the fate BOUNDED and the amplitude so
+        far (within 1e-3 of the full horizon's on Fig. 3's grid), for about 3x fewer
+        trajectory-periods on Fig. 3's domain. Its ``x``, ``v`` are the section state at the
+        stop.
 
     Returns
     -------
     ScanResult
         Each start's fate, exit period, amplitude and last section state.
     """
+    if stop_regular:
+        if backend != "cpu":
+            raise ValueError(
+                f"stop_regular runs on the CPU only, got backend = {backend!r}: "
+                "use backend='cpu' or stop_regular=False"
+            )
+        from ..chaos.early import scan_until_regular
+
+        return scan_until_regular(
+            params,
+            x0,
+            v0,
+            periods,
+            steps_per_period=steps_per_period,
+            scheme=scheme,
+            pull_in_x=pull_in_x,
+            escape_x=escape_x,
+            progress=progress,
+        ).result
     return run_ensemble(
         params,
         x0,

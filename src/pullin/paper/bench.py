@@ -10,6 +10,9 @@ against a baseline measured in the same run (these machines are shared and noisy
    the mean periods to capture.
 3. The safety atlas on 1 and 2 dask workers (the scaling once written to figures/).
 4. What a slider change costs in each explorer.
+5. Fig. 3's map with the early termination of regular starts (``scan(stop_regular=True)``)
+   against the full horizon: wall, CPU and trajectory-period ratios, the worst amplitude
+   difference of a stopped start (must be <= 1e-3) and the fates (must all agree).
 """
 
 from __future__ import annotations
@@ -231,6 +234,16 @@ def widget_bench(budget: float = 1.0) -> bool:
     return ok and bursts == 1
 
 
+def early_bench(grid: int, periods: int, N: int) -> bool:
+    """Fig. 3's workload (c = 0) with and without the early termination of regular starts."""
+    from ..chaos import compare_early_termination
+
+    compare_early_termination(SECTION4, 8, 300, steps_per_period=N)  # warm up
+    check = compare_early_termination(SECTION4, grid, periods, steps_per_period=N)
+    print(f"5. early termination of regular starts (Fig. 3's domain, N = {N}): {check.summary()}")
+    return check.wrong_fates == 0 and check.over_tolerance == 0 and check.others_identical
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grid", type=int, default=100)
@@ -239,13 +252,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rk4-steps", type=int, default=100)
     ap.add_argument("--scipy-sample", type=int, default=16)
     ap.add_argument("--basin-periods", type=int, default=4000)
-    ap.add_argument("--skip", nargs="*", default=[], choices=["scan", "basins", "atlas", "widgets"])
+    ap.add_argument("--early-periods", type=int, default=5000)
+    ap.add_argument(
+        "--skip", nargs="*", default=[], choices=["scan", "basins", "atlas", "widgets", "early"]
+    )
     args = ap.parse_args(argv)
     ok = True
     if "scan" not in args.skip:
         ok &= scan_bench(args.grid, args.periods, args.steps, args.rk4_steps, args.scipy_sample)
     if "basins" not in args.skip:
         ok &= basin_bench(args.grid, args.basin_periods, args.steps)
+    if "early" not in args.skip:
+        ok &= early_bench(args.grid, args.early_periods, args.steps)
     if "atlas" not in args.skip:
         ok &= atlas_bench()
     if "widgets" not in args.skip:

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..bounds import a_alpha, pull_in_sufficient_lambda, sknw19_lambda_squared
 from ..fates import Fate
-from .plotting import CURVE_COLORS, FATE_COLORS, STABILITY_COLORS
+from ..plotting import CURVE_COLORS, FATE_COLORS, STABILITY_COLORS
 
 if TYPE_CHECKING:
     from ..graphene import AAlphaCheck, LemmaCheck, OperationalDiagram, SKNW19Check

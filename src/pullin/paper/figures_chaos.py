@@ -12,19 +12,13 @@ import numpy as np
 from matplotlib.colors import ListedColormap
 
 from ..chaos import GOLDEN, GREENE_K, Chaos
+from ..plotting import CHAOS_COLORS
 
 if TYPE_CHECKING:
     from ..chaos import ChaosResult
     from ..orbits.shooting import PeriodicOrbit
 
-CHAOS_COLORS = {
-    Chaos.UNDECIDED: "#e3c16f",
-    Chaos.REGULAR: "#4c72b0",
-    Chaos.CHAOTIC: "#c44e52",
-    Chaos.PULL_IN: "#ffffff",
-    Chaos.ESCAPED: "#8c8c8c",
-}
-CHAOS_CMAP = ListedColormap([CHAOS_COLORS[c] for c in Chaos])
+CHAOS_CMAP = ListedColormap([CHAOS_COLORS[c.name] for c in Chaos])
 
 
 def _labels(ax, xs, vs, result: ChaosResult, horizon=None, legend=True):
@@ -36,7 +30,9 @@ def _labels(ax, xs, vs, result: ChaosResult, horizon=None, legend=True):
     ax.plot(*result.center, "P", ms=8, color="w", mec="k")
     if legend:
         counts = result.fractions(horizon)
-        handles = [plt.Rectangle((0, 0), 1, 1, fc=CHAOS_COLORS[c], ec="k", lw=0.5) for c in Chaos]
+        handles = [
+            plt.Rectangle((0, 0), 1, 1, fc=CHAOS_COLORS[c.name], ec="k", lw=0.5) for c in Chaos
+        ]
         names = [f"{c.name.lower()} ({counts[c.name]:.3f})" for c in Chaos]
         ax.legend(handles, names, fontsize=6, loc="lower left", framealpha=0.8)
     ax.set_xlabel("x(0)")

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
 
-from .plotting import STABILITY_COLORS
+from ..plotting import STABILITY_COLORS
 
 if TYPE_CHECKING:
     from ..integrity import ErosionProfile
@@ -119,12 +119,14 @@ def damping_fold_curves(
 
 
 def integrity_erosion(profile: ErosionProfile, omegas, f_exist: float) -> plt.Figure:
-    """GIM, IF and LIM against f for each omega, for the bounded set at c = 0 and the T and 3T
-    basins at c > 0, with Theorem 3.1's existence bound; the legend below the panels."""
+    """GIM, IF and LIM against f for each omega, for the bounded set at c = 0 and its regular
+    part, and the T and 3T basins at c > 0, with Theorem 3.1's existence bound; the legend
+    below the panels."""
     table = profile.columns
-    fig, axes = plt.subplots(1, 3, figsize=(12, 4.0), sharey=True, layout="constrained")
+    fig, axes = plt.subplots(1, 4, figsize=(15, 4.0), sharey=True, layout="constrained")
     keys = [
         ("bounded", "c = 0: bounded set"),
+        ("regular", "c = 0: its regular part"),
         ("T", f"c = {profile.basin_c:g}: T basin"),
         ("3T", f"c = {profile.basin_c:g}: 3T basin"),
     ]
@@ -159,12 +161,16 @@ def integrity_erosion(profile: ErosionProfile, omegas, f_exist: float) -> plt.Fi
 
 
 def safety_atlas(atlas: dict, omegas, fs, f_exist: float, grid: int, periods: int) -> plt.Figure:
-    """The safe fraction and the integrity factor over (omega, f), with the existence bound."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True)
+    """The safe fraction, its integrity factor and its regular fraction (bounded forever) over
+    (omega, f), with the existence bound; tiles without a central T orbit (no rotation, so no
+    regular set) are grey."""
+    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8), sharey=True, layout="constrained")
     for ax, key, label in (
         (axes[0], "safe_fraction", "safe (bounded) fraction of the grid"),
         (axes[1], "integrity_radius", "integrity factor (radius)"),
+        (axes[2], "regular_fraction", "regular fraction of the grid"),
     ):
+        ax.set_facecolor("0.85")
         mesh = ax.pcolormesh(omegas, fs, atlas[key].T, shading="nearest", cmap="viridis")
         fig.colorbar(mesh, ax=ax, label=label)
         ax.axhline(f_exist, color="w", lw=1.2, ls="--")
@@ -172,5 +178,4 @@ def safety_atlas(atlas: dict, omegas, fs, f_exist: float, grid: int, periods: in
         ax.set_xlabel(r"$\omega$")
     axes[0].set_ylabel("f")
     fig.suptitle(f"c = 0, from {grid}$^2$ initial conditions, {periods} periods", fontsize=8)
-    fig.tight_layout()
     return fig

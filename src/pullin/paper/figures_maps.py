@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.colors import ListedColormap
 
 from ..fates import Fate
-from .plotting import BASIN_COLORS, FATE_COLORS, basin_colors
+from ..plotting import BASIN_COLORS, FATE_COLORS, basin_colors
 
 if TYPE_CHECKING:
     from ..basins import BasinResult

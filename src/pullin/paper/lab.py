@@ -117,7 +117,7 @@ def amplitude_view(*, profile: str = "paper"):
     params = _model(p)
     X, V = _grid(p)
     inputs = {"params": params, "x0": X, "v0": V, "periods": p["periods"]}
-    inputs["N"] = p["steps_per_period"]
+    inputs |= {"N": p["steps_per_period"], "stop": p["stop_regular"]}
     return CachedView(
         f"paper-scale map of notebook 04 ({p['grid']}^2, {p['periods']} periods)",
         params,

@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import yaml
 
-from .plotting import save_figure
+from ..plotting import save_figure
 
 # set by the pipeline, never by a params file; the rest come from params/<profile>/<nb>.yaml
 PIPELINE_KEYS = ("params_file", "figure_dir", "interactive")

@@ -10,8 +10,9 @@ redraw at the default sizes costs well under a second (``make bench`` prints it)
 ``[lab]`` extra.
 
 - ``SectionExplorer``: the Poincare section; a click launches an orbit, T and nT orbits overlay.
-- ``MapExplorer``: amplitude or basin map at low resolution; a zoom box recomputes a sub-region,
-  a click launches a trajectory and names the label it gets.
+- ``MapExplorer``: amplitude, basin or (c = 0) chaos map at low resolution; a zoom box
+  recomputes a sub-region, a click launches a trajectory and names the label it gets (with its
+  digits and rotation number on the chaos map).
 - ``BoundsExplorer``: which theorem or lemma of sections 2-3 applies, and the simulated outcome.
 
 The damping c has a log-scale slider down to 1e-7 with a "c = 0" toggle (``DampingControl``).

@@ -12,7 +12,7 @@ from ..fates import Fate
 from ..integrate.ensemble import scan
 from ..integrate.flow import trajectory
 from ..model import Params
-from ..paper.plotting import FATE_COLORS
+from ..plotting import FATE_COLORS
 from .base import Explorer, slider
 
 

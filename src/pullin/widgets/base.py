@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 
 from ..model import Params
 from ..orbits.shooting import OrbitNotFound, PeriodicOrbit
-from ..paper.plotting import STYLE
+from ..plotting import STYLE
 
 # importing ipympl switches pyplot to its backend; the explorers make their own canvases, so
 # keep the user's (Agg in batch, inline in a notebook)

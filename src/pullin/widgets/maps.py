@@ -13,19 +13,22 @@ from matplotlib.colors import ListedColormap
 from matplotlib.widgets import RectangleSelector
 
 from ..basins import AttractorMapper, BasinResult, attractor
+from ..chaos.classify import Chaos, ChaosResult, classify
 from ..fates import Fate
 from ..integrate.ensemble import ScanResult, scan, section_orbits
 from ..model import Params
 from ..orbits.shooting import OrbitNotFound, find_orbit
-from ..paper.plotting import basin_colors
+from ..plotting import CHAOS_COLORS, basin_colors
 from .base import CachedView, Explorer, Recent, model_sliders, slider
 
 CLICK_PIXELS = 4  # a press and release closer than this (in pixels) is a click, not a box
 
 
 class MapExplorer(Explorer):
-    """The amplitude map (Fig. 3: max |x| of each bounded trajectory) or the basin map (Fig. 7:
-    the attractor each initial condition settles on) on a ``resolution``^2 grid.
+    """The amplitude map (Fig. 3: max |x| of each bounded trajectory), the basin map (Fig. 7:
+    the attractor each initial condition settles on) or, at c = 0, the chaos map (notebook 08:
+    REGULAR, CHAOTIC, UNDECIDED, PULL_IN or ESCAPED, ``pullin.chaos.classify``; the readout
+    and a click report the digits, the rotation number and MEGNO) on a ``resolution``^2 grid.
 
     Drag a box on the map to recompute that sub-region at ``zoom_resolution``; "full view"
     returns. A click launches a trajectory from that start: its section points are drawn and
@@ -41,7 +44,7 @@ class MapExplorer(Explorer):
     start at its parameters, the others at the explorer's own sizes, which a change recomputes
     at. A click on the cached map integrates to its horizon, with its attractors."""
 
-    QUANTITIES = ("amplitude", "basins")
+    QUANTITIES = ("amplitude", "basins", "chaos")
 
     def __init__(
         self,
@@ -75,7 +78,8 @@ class MapExplorer(Explorer):
         self.launch_report = ""
         self.data: np.ndarray | None = None  # what the map shows: amplitude or label codes
         self.fates: np.ndarray | None = None  # the Fate codes of an amplitude map
-        self.names: tuple[str, ...] = ()  # the label names of a basin map
+        self.names: tuple[str, ...] = ()  # the label names of a basin or chaos map
+        self.chaos: ChaosResult | None = None  # the indicators of a chaos map
         self._attractor_cache = Recent()
         self._cached_mapper: AttractorMapper | None = None
         self._map_cache = Recent(8)  # the maps computed lately: a click does not recompute
@@ -232,6 +236,8 @@ class MapExplorer(Explorer):
         if index is None:
             return ""
         i, j = index
+        if self.chaos is not None:
+            return f"[{self.chaos.describe((i, j))}]"
         if self.names:
             return f"[{self.names[int(self.data[i, j])]}]"
         fate = Fate(int(self.fates[i, j]))
@@ -308,6 +314,10 @@ class MapExplorer(Explorer):
                 self._map_cache[key] = scan(
                     params, X, V, periods, steps_per_period=self.N, progress=False
                 )
+            elif quantity == "chaos":
+                self._map_cache[key] = classify(
+                    params, X, V, periods, steps_per_period=self.N, progress=False
+                )
             else:
                 self._map_cache[key] = self.mapper(params).basins_of_attraction(
                     X, V, progress=False
@@ -335,6 +345,9 @@ class MapExplorer(Explorer):
                 report = f"{head}: UNSETTLED after {periods} periods"
             else:
                 report = f"{head}: {name} in period {settle}"
+        elif quantity == "chaos":
+            res = classify(params, [x], [v], periods, steps_per_period=self.N, progress=False)
+            report = f"{head}: {res.describe(0)}"
         else:
             res = scan(params, [x], [v], periods, steps_per_period=self.N, progress=False)
             fate = Fate(int(res.fate[0]))
@@ -352,7 +365,17 @@ class MapExplorer(Explorer):
         res = self._compute(quantity, params, periods, n)
         periods = res.periods  # the cached map's horizon while it is shown
         (xl, xh), (vl, vh) = self.region
-        if isinstance(res, ScanResult):
+        self.chaos = res if isinstance(res, ChaosResult) else None
+        if isinstance(res, ChaosResult):
+            data = res.label.astype(float)
+            self.fates = None
+            self.fractions = res.fractions()
+            self.names = tuple(c.name for c in Chaos)
+            self.image.set_cmap(ListedColormap([CHAOS_COLORS[n] for n in self.names]))
+            self.image.set_clim(-0.5, len(self.names) - 0.5)
+            self.colorbar.set_ticks(range(len(self.names)), labels=self.names)
+            self.colorbar.set_label(f"at {res.periods} periods (c = 0)")
+        elif isinstance(res, ScanResult):
             data = np.where(res.fate == Fate.BOUNDED, res.amplitude, np.nan)
             self.fates = res.fate
             self.fractions = {f.name: res.fraction(f) for f in Fate}

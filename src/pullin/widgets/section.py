@@ -7,6 +7,7 @@ import html
 import ipywidgets as widgets
 import numpy as np
 
+from ..chaos.classify import classify
 from ..fates import Fate
 from ..integrate.ensemble import section_orbits
 from ..model import Params
@@ -178,9 +179,17 @@ class SectionExplorer(Explorer):
             if p is None:
                 raise OrbitNotFound("no recurrence")
             po = find_orbit(params, p, orbit.points[-1], steps_per_period=self.N)
+            near = f"ends near a {po.period}T orbit ({po.kind.name.lower()})"
         except OrbitNotFound:
-            return f"{head} for {n} periods, not near a periodic orbit of period <= 20"
-        return f"{head} for {n} periods, ends near a {po.period}T orbit ({po.kind.name.lower()})"
+            near = "not near a periodic orbit of period <= 20"
+        chaos = ""
+        if params.c == 0 and n >= 4:  # regular or chaotic: pullin.chaos (c = 0 only)
+            try:
+                res = classify(params, [x], [v], n, steps_per_period=self.N, progress=False)
+                chaos = f"; {res.describe(0)}"
+            except OrbitNotFound:
+                chaos = "; no central T orbit to measure rotation about"
+        return f"{head} for {n} periods, {near}{chaos}"
 
     def _seed_section(self, params: Params, periods: int):
         """(points, orbit index of each point, bounded count, seeds, periods) of the seed

@@ -12,7 +12,7 @@ import mistune
 README_TABLE_HEADER = ("notebook", "reproduces", "finding")  # the first columns, in order
 RESULTS_HEADING = "Results against the paper"
 TABLE_ROWS_SHOWN = 40  # rows of a CSV shown on the page (the download has all)
-FIGURE_SCALE = 110 / 150  # figure.dpi / savefig.dpi of pullin.paper.plotting.STYLE
+FIGURE_SCALE = 110 / 150  # figure.dpi / savefig.dpi of pullin.plotting.STYLE
 _WIDGET = "application/vnd.jupyter.widget-view+json"
 _FIGURE_REPR = re.compile(r"^<Figure size [0-9.]+x[0-9.]+ with \d+ Axes>$")
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import matplotlib as mpl
 import matplotlib.pyplot as plt
 
-from ..fates import Fate
+from .fates import Fate
 
 # one colour per fate in every figure (pull-in and escape are told apart): fate maps, the
 # amplitude map's unsafe starts, the basin maps' PULL_IN and ESCAPED, the explorers
@@ -27,6 +27,14 @@ BASIN_COLORS = {
 EXTRA_COLORS = ("#2ca02c", "#9467bd", "#17becf", "#8c564b")
 # stable (elliptic, focus, node) and unstable (hyperbolic, saddle) orbits and branches
 STABILITY_COLORS = {True: "#2a6f97", False: "#c0392b"}
+# regular / chaotic maps (``pullin.chaos.Chaos`` by name): the fates keep their colours
+CHAOS_COLORS = {
+    "UNDECIDED": "#e3c16f",
+    "REGULAR": "#4c72b0",
+    "CHAOTIC": "#c44e52",
+    "PULL_IN": FATE_COLORS[Fate.PULL_IN],
+    "ESCAPED": FATE_COLORS[Fate.ESCAPED],
+}
 # the analytic curves of sections 2-3, the same in every figure
 CURVE_COLORS = {"existence": "#1f3b73", "lemma": "k", "sknw19": "k", "small_c": "#8b3a0e"}
 
