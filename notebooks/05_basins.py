@@ -178,9 +178,9 @@ sweep = {k: [] for k in ("c", "horizon", "T", "3T", "PULL_IN", "UNSETTLED", "oth
 for c in sorted(cfg.sweep_dampings):
     horizon = int(cfg.periods * cfg.c / c)
     fr = labelled(c, cfg.sweep_grid, max(horizon, 200))[1].fractions()
-    known = sum(fr.get(k, 0.0) for k in ("T", "3T", "PULL_IN", "ESCAPED", "UNSETTLED"))
+    other = sum(v for k, v in fr.items() if k not in ("T", "3T", "PULL_IN", "ESCAPED", "UNSETTLED"))
     row = (c, horizon, fr.get("T", 0.0), fr.get("3T", 0.0), fr["PULL_IN"], fr["UNSETTLED"])
-    for key, value in zip(sweep, (*row, 1.0 - known), strict=True):
+    for key, value in zip(sweep, (*row, other), strict=True):
         sweep[key].append(value)
 out.table("basins_vs_damping", sweep)
 print({k: np.round(v, 4).tolist() for k, v in sweep.items()})

@@ -114,7 +114,13 @@ print(
 # the basin mapper (the central T orbit, and the 3T orbit continued from the conservative
 # elliptic one crossing v = 0 inside the grid's x range). A 3T entry of 0 means that no such
 # attractor was found there. The regular labels were calibrated at omega = 1.3, f = 0.3
-# (`pullin/chaos/CALIBRATION.md`); elsewhere they are the same test, not re-validated.
+# (`pullin/chaos/CALIBRATION.md`); elsewhere they are the same test, not re-validated. At this
+# notebook's N = 64 they are conservative: the step error caps the Birkhoff digits, so fewer
+# starts pass as regular than at N = 128 (notebook 08's step check: a regular fraction of
+# 0.550 instead of 0.574 on a 40^2 grid). And at 500 periods the label is slow to come: a torus
+# needs more than 6 converged digits, so the regular fraction is a conservative finite-time
+# count (at f = 0.05 every start is bounded, MEGNO is 2 everywhere, and the regular fraction is
+# 0.78-0.84 at 500 periods, 0.91-0.94 at 2000, for omega = 1.1-1.45; the rest UNDECIDED).
 
 # %%
 profile = erosion_profile(

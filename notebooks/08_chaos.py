@@ -26,8 +26,8 @@
 # the bounded fraction at N from above: the **bracket**, against the horizon.
 #
 # * the label map at omega = 1.3 on Fig. 3's grid (500 x 500 in the paper profile), and at Fig.
-#   2's four omegas on a coarser grid (200 x 200 and 1000 periods in the paper profile, to keep
-#   those four within ~3 minutes on 2 cores);
+#   2's four omegas on a coarser grid (150 x 150 and 1000 periods in the paper profile, to keep
+#   those four within a minute on 2 cores);
 # * the rotation number about the T point: its plateaus are the island chains, checked against
 #   the orbit finder's chains;
 # * the standard map, on which the indicators are validated (Greene's golden circle).
@@ -57,7 +57,7 @@ line_starts: int = 200  # starts on the line v0 0 across x_range (the rotation p
 chain_periods: list[int] = [3, 5, 7, 8, 11]  # island chains nT to check the plateaus against
 standard_grid: int = 12  # starts per axis on the standard map's torus
 standard_half: int = 10000  # half the iterates of each standard-map orbit
-steps_per_period: int = 64  # steps per period (the step check below)
+steps_per_period: int = 128  # steps per period (the step check below)
 step_grid: int = 16  # initial conditions per axis of the step check
 step_periods: int = 400  # its horizon
 
@@ -116,7 +116,7 @@ print("labels at the horizon:", main.counts())
 chains = [symmetric_orbits(p, n, tuple(cfg.x_range), steps_per_period=N) for n in cfg.chain_periods]
 elliptic = [o for found in chains for o in found if o.stable]
 title = rf"$\omega$ = {cfg.omega}, c = 0, {cfg.grid}$^2$ ICs, labels at {main.horizons[-1]} periods"
-out.figure(figures.chaos_map(xs, vs, main, elliptic, title + " (white: pull-in)"), "chaos_map")
+out.figure(figures.chaos_map(xs, vs, main, elliptic, title + " (orange: pull-in)"), "chaos_map")
 maps = {om: labelled(om, cfg.omegas_grid, cfg.omegas_periods) for om in cfg.omegas}
 table = fractions_table(
     {(cfg.omega, cfg.grid): main} | {(om, cfg.omegas_grid): m[2] for om, m in maps.items()}
@@ -126,7 +126,7 @@ for h in main.horizons[[0, -1]]:
     regular, bounded = main.fractions(h)["REGULAR"], main.bounded_at(h).mean()
     print(f"N = {h}: regular {regular:.4f} <= bounded forever <= bounded at N {bounded:.4f}")
 suptitle = f"c = 0, {cfg.omegas_grid}$^2$ ICs, labels at {cfg.omegas_periods} periods"
-out.figure(figures.chaos_maps(maps, suptitle + " (white: pull-in)"), "chaos_map_omegas")
+out.figure(figures.chaos_maps(maps, suptitle + " (orange: pull-in)"), "chaos_map_omegas")
 out.figure(figures.chaos_bracket(table, cfg.omega), "chaos_bracket")
 
 # %% [markdown]
@@ -164,7 +164,9 @@ out.figure(figures.standard_validation(grids, std), "chaos_standard")
 # ## The step check
 #
 # The labels' fractions on a `step_grid`^2 grid at N and 2N steps per period move by less than
-# their pin (`pullin.paper.pins`): the labels of this notebook do not depend on the step.
+# their pin (`pullin.paper.pins`): the labels of this notebook do not depend on the step. (At
+# N = 64 they would: the step error of ~1e-7 per period caps the Birkhoff digits, and the
+# regular fraction of a 40^2 grid at 2000 periods drops from 0.574 to 0.550.)
 
 # %%
 Xs, Vs = np.meshgrid(

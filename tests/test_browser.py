@@ -265,10 +265,10 @@ def _use_the_section_explorer(page, lab) -> None:
 def _use_the_basin_map(page, lab) -> None:
     status, canvas, first = _open_and_run(page, lab, "05_basins")
     assert "not cached: run `make figures`" in status.inner_text()
-    # the amplitude/basins toggle sits in one row
+    # the amplitude/basins/chaos toggle sits in one row
     buttons = page.locator(".pullin-quantity button")
-    expect(buttons).to_have_count(2)
-    tops = {round(buttons.nth(k).bounding_box()["y"]) for k in range(2)}
+    expect(buttons).to_have_count(3)
+    tops = {round(buttons.nth(k).bounding_box()["y"]) for k in range(3)}
     assert len(tops) == 1, f"the toggle's buttons are stacked: {tops}"
 
     # the cursor readout under the mouse names the label (ipympl's footer), never a code

@@ -55,8 +55,9 @@ def test_the_key_covers_exactly_the_modules_a_result_depends_on():
         p.relative_to(_deps.PACKAGE_DIR).as_posix() for p in _deps.closure(["pullin.integrate"])
     }
     assert {"integrate/kernels.py", "integrate/schemes.py", "fates.py", "model.py"} <= files
-    assert not any(f.startswith(("widgets/", "paper/")) or f == "basins.py" for f in files)
-    assert "basins.py" in {p.name for p in _deps.closure(["pullin.basins"])}
+    assert not any(f.startswith(("widgets/", "paper/", "basins/")) for f in files)
+    basins = {p.relative_to(_deps.PACKAGE_DIR).as_posix() for p in _deps.closure(["pullin.basins"])}
+    assert {"basins/mapper.py", "basins/capture.py", "integrate/kernels.py"} <= basins
 
 
 def test_an_edit_of_a_dependency_invalidates_and_an_edit_elsewhere_does_not(tmp_path, monkeypatch):

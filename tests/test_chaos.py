@@ -234,6 +234,10 @@ def test_scan_stops_regular_starts_on_request_and_only_where_it_can(p13):
     for name in ("fate", "exit_period", "amplitude", "x", "v"):
         assert_array_equal(getattr(fast, name), getattr(early.result, name), err_msg=name)
     assert fast.work_periods == early.result.work_periods < scan(p13, X, V, 600).work_periods
+    far = p13.replace(f=5.0)  # no central T orbit: nothing stops, the plain scan
+    plain, asked = scan(far, X, V, 30), scan(far, X, V, 30, stop_regular=True)
+    assert_array_equal(plain.fate, asked.fate)
+    assert plain.work_periods == asked.work_periods
     with pytest.raises(ValueError, match="stop_regular runs on the CPU only"):
         scan(p13, X, V, 600, stop_regular=True, backend="cuda")
     with pytest.raises(ValueError, match="needs c = 0"):

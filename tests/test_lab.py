@@ -241,7 +241,7 @@ def test_the_explorers_look_up_the_notebooks_paper_cache_entries(tmp_path, monke
 
     ns, asked = _notebook_functions("04_amplitudes", tmp_path, monkeypatch)
     cfg = ns["cfg"]
-    ns["amplitude_scan"](cfg.grid, cfg.periods, cfg.steps_per_period)
+    ns["amplitude_scan"](cfg.grid, cfg.periods, cfg.steps_per_period, cfg.stop_regular)
     assert asked == [where(lab.amplitude_view)]
 
     ns, asked = _notebook_functions("05_basins", tmp_path, monkeypatch)

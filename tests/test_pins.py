@@ -19,6 +19,7 @@ import yaml
 from pullin import AttractorMapper, Params, attractor, find_orbit, scan
 from pullin.atlas import AtlasSpec, tile
 from pullin.bounds import a_alpha, free_period, range_bound, sknw19_lambda_squared
+from pullin.chaos import classify
 from pullin.orbits import continue_orbit, locate_fold, symmetric_orbits
 from pullin.paper.notebook import read_table
 from pullin.paper.pins import TOLERANCES
@@ -191,6 +192,22 @@ def test_bounded_fraction_on_a_small_grid():
     X, V = np.meshgrid(np.linspace(-0.4, 0.55, 40), np.linspace(-0.4, 0.4, 40))
     res = scan(section4(1.3), X, V, 300, steps_per_period=steps("04_amplitudes"))
     pin(res.bounded_fraction, 0.72875, "bounded_fraction_40")
+    fast = scan(
+        section4(1.3), X, V, 300, steps_per_period=steps("04_amplitudes"), stop_regular=True
+    )
+    pin(fast.bounded_fraction, 0.72875, "bounded_fraction_40")
+
+
+def test_regular_fraction_on_a_small_grid():
+    """Notebook 08's labels on a 40 x 40 grid of Fig. 3's domain at 2000 periods (its step
+    check: N = 128 -> 256 moves 4 of 1600 labels; 8 of tolerance)."""
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 40), np.linspace(-0.4, 0.4, 40))
+    res = classify(section4(1.3), X, V, 2000, steps_per_period=steps("08_chaos"))
+    fractions = res.fractions()
+    pin(fractions["REGULAR"], 0.57375, "regular_fraction")
+    pin(fractions["CHAOTIC"], 0.034375, "regular_fraction")
+    pin(fractions["PULL_IN"], 0.305625, "regular_fraction")
+    assert fractions["ESCAPED"] == 0.0
 
 
 def test_basin_fractions_on_a_small_grid():

@@ -225,7 +225,7 @@ def test_section_controls_overlay_and_clear_button(paper):
 
 def test_map_explorer_quantity_toggle_and_bounded_caches(paper):
     ex = MapExplorer(paper.replace(c=0.005), resolution=12, periods=200)
-    assert ex.names == () and np.isnan(ex.data).any()  # amplitude: pull-in is NaN (white)
+    assert ex.names == () and np.isnan(ex.data).any()  # amplitude: pull-in is NaN (orange)
     ex.controls["quantity"].value = "basins"
     assert ex.names[0] == "T" and ex.data.dtype.kind == "i"
     for k in range(40):  # each new parameter value is cached, the oldest dropped

@@ -8,12 +8,12 @@ x_range: [-0.4, 0.55]
 v_range: [-0.4, 0.4]
 periods: 5000
 omegas: [1.2, 1.25, 1.3, 1.35]
-omegas_grid: 200
+omegas_grid: 150
 omegas_periods: 1000
 line_starts: 1000
 chain_periods: [3, 5, 7, 8, 11]
 standard_grid: 20
 standard_half: 10000
-steps_per_period: 64
+steps_per_period: 128
 step_grid: 40
 step_periods: 2000

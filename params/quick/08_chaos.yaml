@@ -14,6 +14,6 @@ line_starts: 200
 chain_periods: [3, 5, 7, 8, 11]
 standard_grid: 12
 standard_half: 10000
-steps_per_period: 64
+steps_per_period: 128
 step_grid: 16
 step_periods: 400

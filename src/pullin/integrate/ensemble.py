@@ -307,9 +307,9 @@ def scan(
     stop_regular : bool
         At c = 0 only (CPU): stop each start once it is classified regular
         (``pullin.chaos.scan_until_regular``): it keeps the fate BOUNDED and the amplitude so
-        far (within 1e-3 of the full horizon's on Fig. 3's grid), for about 3x fewer
+        far (within 1e-3 of the full horizon's on Fig. 3's grid), for 2.7x fewer
         trajectory-periods on Fig. 3's domain. Its ``x``, ``v`` are the section state at the
-        stop.
+        stop. Without a central T orbit (the rotation's centre) no start stops.
 
     Returns
     -------
@@ -323,18 +323,22 @@ def scan(
                 "use backend='cpu' or stop_regular=False"
             )
         from ..chaos.early import scan_until_regular
+        from ..orbits.shooting import OrbitNotFound
 
-        return scan_until_regular(
-            params,
-            x0,
-            v0,
-            periods,
-            steps_per_period=steps_per_period,
-            scheme=scheme,
-            pull_in_x=pull_in_x,
-            escape_x=escape_x,
-            progress=progress,
-        ).result
+        try:
+            return scan_until_regular(
+                params,
+                x0,
+                v0,
+                periods,
+                steps_per_period=steps_per_period,
+                scheme=scheme,
+                pull_in_x=pull_in_x,
+                escape_x=escape_x,
+                progress=progress,
+            ).result
+        except OrbitNotFound:
+            pass  # no central T orbit to measure rotation about: nothing can stop early
     return run_ensemble(
         params,
         x0,

@@ -40,7 +40,7 @@ def _labels(ax, xs, vs, result: ChaosResult, horizon=None, legend=True):
 
 
 def chaos_map(xs, vs, result: ChaosResult, chains: list[PeriodicOrbit], title: str) -> plt.Figure:
-    """The label of every start at the final horizon (white: pull-in), the T point (+) and the
+    """The label of every start at the final horizon (orange: pull-in), the T point (+) and the
     elliptic points of the orbit finder's chains (o)."""
     fig, ax = plt.subplots(figsize=(6.2, 5.2))
     _labels(ax, xs, vs, result)

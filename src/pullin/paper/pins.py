@@ -47,6 +47,8 @@ TOLERANCES: dict[str, Tolerance] = {
     "basin_fraction_30": Tolerance(3 / 900, "N 128 -> 256 moves no label; N = 64 one"),
     "atlas_safe_fraction": Tolerance(6 / 2500, "N = 128 -> 256 moves 4 of 2500 labels"),
     "atlas_integrity_radius": Tolerance(0.96 / 49, "one grid spacing"),
+    # beyond the paper: regular / chaotic labels (N = 64 moves 38 of 1600: N = 128 is needed)
+    "regular_fraction": Tolerance(8 / 1600, "N = 128 -> 256 moves 4 of 1600 labels"),
 }
 
 

@@ -20,9 +20,15 @@ An explorer given a ``CachedView`` (``pullin.paper.lab`` looks them up) starts f
 paper-scale result ``make figures`` left in the disk cache, and says whether it found one.
 """
 
+import matplotlib as mpl
+
 from .._extras import require
 
+# importing ipympl switches pyplot to its backend; the explorers make their own canvases, so
+# keep the user's (Agg in batch, inline in a notebook)
+_backend = mpl.rcParams["backend"]
 require("lab", "ipywidgets", "ipympl", "matplotlib")
+mpl.use(_backend)
 
 from .analytic import BoundsExplorer  # noqa: E402 (after the check of the [lab] extra)
 from .base import (  # noqa: E402

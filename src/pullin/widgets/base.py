@@ -13,20 +13,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import ipywidgets as widgets
-import matplotlib as mpl
 import traitlets
+from ipympl.backend_nbagg import Canvas, FigureManager
 from matplotlib.figure import Figure
 
 from ..model import Params
 from ..orbits.shooting import OrbitNotFound, PeriodicOrbit
 from ..plotting import STYLE
-
-# importing ipympl switches pyplot to its backend; the explorers make their own canvases, so
-# keep the user's (Agg in batch, inline in a notebook)
-_backend = mpl.rcParams["backend"]
-from ipympl.backend_nbagg import Canvas, FigureManager  # noqa: E402
-
-mpl.use(_backend)
 
 DEBOUNCE_SECONDS = 0.15  # quiet time after the last control change before a redraw
 MODEL_RANGES = {  # slider (min, max, step) of each model parameter, in display order

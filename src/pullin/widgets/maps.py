@@ -18,7 +18,7 @@ from ..fates import Fate
 from ..integrate.ensemble import ScanResult, scan, section_orbits
 from ..model import Params
 from ..orbits.shooting import OrbitNotFound, find_orbit
-from ..plotting import CHAOS_COLORS, basin_colors
+from ..plotting import CHAOS_COLORS, FATE_COLORS, basin_colors
 from .base import CachedView, Explorer, Recent, model_sliders, slider
 
 CLICK_PIXELS = 4  # a press and release closer than this (in pixels) is a click, not a box
@@ -90,8 +90,8 @@ class MapExplorer(Explorer):
             options=self.QUANTITIES,
             value=quantity,
             description="map",
-            style={"description_width": "5em", "button_width": "7.5em"},
-            layout=widgets.Layout(width="22em", display="flex", flex_flow="row nowrap"),
+            style={"description_width": "5em", "button_width": "7em"},
+            layout=widgets.Layout(width="28em", display="flex", flex_flow="row nowrap"),
         )
         controls["quantity"].add_class("pullin-quantity")
         self.reset_button = widgets.Button(description="full view")
@@ -379,11 +379,11 @@ class MapExplorer(Explorer):
             data = np.where(res.fate == Fate.BOUNDED, res.amplitude, np.nan)
             self.fates = res.fate
             self.fractions = {f.name: res.fraction(f) for f in Fate}
-            self.image.set_cmap(colormaps["viridis"].with_extremes(bad="white"))
+            self.image.set_cmap(colormaps["viridis"].with_extremes(bad=FATE_COLORS[Fate.PULL_IN]))
             finite = data[np.isfinite(data)]
             self.image.set_clim(*(finite.min(), finite.max()) if finite.size else (0, 1))
             self.colorbar.set_ticks(np.linspace(*self.image.get_clim(), 5))
-            self.colorbar.set_label("max |x| (white: pulls in or escapes)")
+            self.colorbar.set_label("max |x| (orange: pulls in or escapes)")
             self.names = ()
         else:
             assert isinstance(res, BasinResult)
@@ -394,7 +394,7 @@ class MapExplorer(Explorer):
             self.image.set_cmap(ListedColormap(basin_colors(res.names)))
             self.image.set_clim(-0.5, len(res.names) - 0.5)
             self.colorbar.set_ticks(range(len(res.names)), labels=res.names)
-            self.colorbar.set_label("settles on (white: pull-in)")
+            self.colorbar.set_label("settles on")
         self.data = data
         n = data.shape[0]
         self.image.set_data(data)
