@@ -249,3 +249,22 @@ def test_atlas_tile(tmp_path):
     assert table["safe_fraction"][row] == pytest.approx(0.832, abs=1e-12)
     pin(got["safe_fraction"], 0.832, "atlas_safe_fraction")
     pin(got["integrity_radius"], 0.4183673469, "atlas_integrity_radius")
+    assert table["regular_fraction"][row] == pytest.approx(0.2996, abs=1e-12)
+    pin(got["regular_fraction"], 0.2996, "atlas_regular_fraction")
+    pin(got["regular_integrity_radius"], 0.1077829278, "atlas_integrity_radius")
+
+
+def test_the_committed_bracket_of_notebook_08():
+    """figures/chaos_fractions.csv at omega = 1.3 on the paper grid: the regular fraction (a
+    lower bound of the forever-bounded one) below the bounded fraction at every horizon, both
+    monotone in the horizon, and the values the README states."""
+    t = read_table(ROOT / "figures" / "chaos_fractions.csv")
+    sel = (t["omega"] == 1.3) & (t["grid"] == 500)
+    regular, bounded, horizon = t["regular"][sel], t["bounded"][sel], t["horizon"][sel]
+    assert (regular <= bounded).all() and (np.diff(bounded) <= 0).all()
+    assert (np.diff(regular) >= 0).all()
+    for h, r, b in ((1000, 0.452264, 0.738736), (5000, 0.651268, 0.724056)):
+        (k,) = np.flatnonzero(horizon == h)
+        assert regular[k] == pytest.approx(r, abs=1e-12) and bounded[k] == pytest.approx(
+            b, abs=1e-12
+        )

@@ -49,6 +49,7 @@ TOLERANCES: dict[str, Tolerance] = {
     "atlas_integrity_radius": Tolerance(0.96 / 49, "one grid spacing"),
     # beyond the paper: regular / chaotic labels (N = 64 moves 38 of 1600: N = 128 is needed)
     "regular_fraction": Tolerance(8 / 1600, "N = 128 -> 256 moves 4 of 1600 labels"),
+    "atlas_regular_fraction": Tolerance(6 / 2500, "6 of 2500 labels, as the safe fraction"),
 }
 
 
