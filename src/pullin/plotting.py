@@ -7,10 +7,14 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import matplotlib as mpl
-import matplotlib.pyplot as plt
+from ._extras import require
 
-from .fates import Fate
+require("paper", "matplotlib")  # (the [lab] extra brings it too)
+
+import matplotlib as mpl  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+
+from .fates import Fate  # noqa: E402
 
 # one colour per fate in every figure (pull-in and escape are told apart): fate maps, the
 # amplitude map's unsafe starts, the basin maps' PULL_IN and ESCAPED, the explorers
