@@ -7,7 +7,8 @@ against a baseline measured in the same run (these machines are shared and noisy
    extrapolated. Workload (issue 2): a 100 x 100 grid over Fig. 3's domain (-0.4, 0.55) x
    (-0.4, 0.4) at (alpha, Vd, f, omega, c) = (0.5, 0.01, 0.3, 1.3, 0), 500 periods.
 2. The basin mapper with early termination against the full horizon (labels must agree), and
-   the mean periods to capture.
+   the two-stage capture against capture in the inner ellipses only (the previous release's
+   rule): wall time and the mean periods to capture.
 3. The safety atlas on 1 and 2 dask workers (the scaling once written to figures/).
 4. What a slider change costs in each explorer.
 5. Fig. 3's map with the early termination of regular starts (``scan(stop_regular=True)``)
@@ -18,6 +19,7 @@ against a baseline measured in the same run (these machines are shared and noisy
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import tempfile
 import time
 
@@ -132,12 +134,15 @@ def scan_bench(grid: int, periods: int, N: int, N_rk4: int, scipy_sample: int) -
 
 def basin_bench(grid: int, periods: int, N: int) -> bool:
     """Fig. 7's workload (c = 1e-3): labels with early termination against the same mapper with
-    every bounded trajectory run to the full horizon; the labels must agree."""
+    every bounded trajectory run to the full horizon, and against capture in the inner
+    ellipses only (outer radius = inner radius); the labels must agree."""
     p = SECTION4.replace(c=1e-3)
     early = AttractorMapper(p, periods, discover=0, steps_per_period=N)
     full = AttractorMapper(
         p, periods, attractors=early.attractors, discover=0, early=False, steps_per_period=N
     )
+    inner = [dataclasses.replace(a, outer_radius=a.radius) for a in early.attractors]
+    one_stage = AttractorMapper(p, periods, attractors=inner, discover=0, steps_per_period=N)
     xg, vg = np.meshgrid(np.linspace(-0.41, 0.55, grid), np.linspace(-0.41, 0.41, grid))
     early.basins_of_attraction(xg[:1, :4], vg[:1, :4])  # warm up
     t0 = time.perf_counter()
@@ -146,15 +151,20 @@ def basin_bench(grid: int, periods: int, N: int) -> bool:
     t0 = time.perf_counter()
     b = full.basins_of_attraction(xg, vg, progress=False)
     t_full = time.perf_counter() - t0
-    agree = float(np.mean(a.label == b.label))
+    t0 = time.perf_counter()
+    o = one_stage.basins_of_attraction(xg, vg, progress=False)
+    t_one = time.perf_counter() - t0
+    agree = float(np.mean((a.label == b.label) & (a.label == o.label)))
     radii = ", ".join(f"{x.name} {x.radius:.2e}" for x in early.attractors)
     print(
         f"2. basins ({grid}x{grid}, {periods} periods, c = 1e-3, N = {N}; capture radii {radii}): "
         f"early termination {t_early:.2f} s, full horizon {t_full:.2f} s: {t_full / t_early:.2f}x, "
-        f"{b.work_periods / a.work_periods:.2f}x fewer trajectory-periods; mean periods to "
-        f"capture {a.mean_settle_period:.0f}; labels agree {agree:.2%}"
+        f"{b.work_periods / a.work_periods:.2f}x fewer trajectory-periods\n"
+        f"   capture: inner ellipses only {t_one:.2f} s, mean periods to capture "
+        f"{o.mean_settle_period:.0f}; two-stage {t_early:.2f} s, {a.mean_settle_period:.0f}: "
+        f"{t_one / t_early:.2f}x; labels agree (all three) {agree:.2%}"
     )
-    return agree == 1.0 and t_full > t_early
+    return agree == 1.0 and t_full > t_early and t_one > t_early
 
 
 def atlas_bench(tiles: int = 16) -> bool:
