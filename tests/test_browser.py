@@ -25,20 +25,10 @@ from playwright.sync_api import Error as PlaywrightError
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from playwright.sync_api import expect, sync_playwright
 
+import chromium
 from pullin.paper import lab as project_lab
 from pullin.paper.pipeline import ROOT, prepare
 
-CHROMIUM = os.environ.get("PULLIN_CHROMIUM", "/usr/bin/chromium")
-# without the background-networking flags Chromium calls out to Google's hosts, refused here
-CHROMIUM_FLAGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 NOTEBOOKS = ("03_pss", "04_amplitudes", "05_basins")  # section, amplitude and basin maps
 RUN_TIMEOUT_MS = 300_000  # kernel start, the quick notebook and numba's first load
 REDRAW_TIMEOUT_MS = 60_000
@@ -59,11 +49,7 @@ def lab(tmp_path_factory):
     config, workspace and user-settings folders are empty temporary ones, so what JupyterLab
     shows follows from the project's own settings: the overrides ``make env`` wrote into the
     environment (``python -m pullin.paper.lab settings``)."""
-    if not (Path(CHROMIUM).is_file() and os.access(CHROMIUM, os.X_OK)):
-        pytest.fail(
-            f"PULLIN_CHROMIUM = {CHROMIUM} is not an executable: run `make browser` (apt-get "
-            "install chromium) or point PULLIN_CHROMIUM at a Chromium binary"
-        )
+    chromium.require()
     root = tmp_path_factory.mktemp("lab")
     notebooks = root / "notebooks"
     for name in NOTEBOOKS:
@@ -332,7 +318,7 @@ def test_lab_starts_as_make_lab_starts_it_with_the_project_settings(lab):
 )
 def test_explorer_in_jupyterlab(lab, use):
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
+        browser = chromium.launch(p)
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
         errors: list[str] = []
         page.on("pageerror", lambda err: errors.append(str(err)))

@@ -4,7 +4,7 @@ The quick profile's notebooks are brought up to date by ``make figures PROFILE=q
 project (make reruns only those whose content stamp changed: a no-op when they are fresh,
 about 2 minutes from scratch), the report is built from them into a temporary folder, twice
 (the bytes must agree), and Debian's headless Chromium, driven by playwright with the flags of
-tests/test_browser.py, opens the index and every page from file://: every <img> loads, every
+tests/chromium.py, opens the index and every page from file://: every <img> loads, every
 link is relative and resolves inside the build (anchors included), nothing is fetched from
 elsewhere, no console errors, the code is folded and the toggle unfolds it. A screenshot of
 the index goes to $PULLIN_SCREENSHOTS if set."""
@@ -22,6 +22,7 @@ import nbformat
 import pytest
 from playwright.sync_api import sync_playwright
 
+import chromium
 from pullin.paper.pipeline import ROOT, figure_dir, notebooks
 from pullin.paper.report import (
     build,
@@ -32,18 +33,6 @@ from pullin.paper.report import (
     sentence,
 )
 
-CHROMIUM = os.environ.get("PULLIN_CHROMIUM", "/usr/bin/chromium")
-# the flags of tests/test_browser.py: without the background-networking ones Chromium calls
-# out to Google's hosts, refused here
-CHROMIUM_FLAGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 PROFILE = "quick"
 EXECUTED = ROOT / "build" / "executed" / PROFILE
 
@@ -164,16 +153,11 @@ def _check_links(name, links, ids, report, problems):
 
 
 def test_the_report_in_chromium(report):
-    if not (Path(CHROMIUM).is_file() and os.access(CHROMIUM, os.X_OK)):
-        pytest.fail(
-            f"PULLIN_CHROMIUM = {CHROMIUM} is not an executable: run `make browser` (apt-get "
-            "install chromium) or point PULLIN_CHROMIUM at a Chromium binary"
-        )
     names = ["index.html", *(f"{nb.stem}.html" for nb in notebooks())]
     problems: list[str] = []
     found: dict[str, dict] = {}
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
+        browser = chromium.launch(p)
         try:
             page = browser.new_page(viewport={"width": 1300, "height": 900})
             current = {"name": ""}
