@@ -139,11 +139,6 @@ def drive(
                 k = int(max(1, min(4 * k, used * CALL_SECONDS / max(elapsed, 1e-6))))
 
 
-def exit_periods(fate: np.ndarray, when: np.ndarray, steps: int) -> np.ndarray:
-    """The exit period of each start from its labelling step (as ``run_ensemble``)."""
-    return np.where(fate != 0, (when + steps - 1) // steps, -1)
-
-
 def work(fate, exit_period, periods, stop_period=None) -> int:
     """Trajectory-periods integrated: a start that left costs its exit period, a stopped one its
     stop period, the others the horizon."""

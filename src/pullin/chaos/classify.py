@@ -24,13 +24,12 @@ from enum import IntEnum
 import numpy as np
 
 from ..fates import Fate, FateRule
-from ..integrate.ensemble import ScanResult
+from ..integrate.ensemble import ScanResult, exits_and_amplitudes
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params
 from ._common import (
     drive,
-    exit_periods,
     prepare,
     require_conservative,
     work,
@@ -271,8 +270,7 @@ def classify(
 
     drive(call, lambda: starts.fate == 0, periods, N, progress, "classify", chunk)
     fate = starts.fate
-    exit_period = exit_periods(fate, starts.when, N)
-    amp = np.where(fate == Fate.PULL_IN, np.maximum(starts.amp, 1.0), starts.amp)
+    exit_period, amp = exits_and_amplitudes(fate, starts.when, starts.amp, N)
     bounded = (exit_period[:, None] == -1) | (exit_period[:, None] > hz[None, :])
     lab = labels(out[..., 0], out[..., 1], out[..., 3], bounded)
     for f, c in ((Fate.PULL_IN, Chaos.PULL_IN), (Fate.ESCAPED, Chaos.ESCAPED)):

@@ -59,13 +59,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fates import Fate
-from ..integrate.ensemble import ScanResult, scan
+from ..integrate.ensemble import ScanResult, exits_and_amplitudes, scan
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params
 from ._common import (
     drive,
-    exit_periods,
     prepare,
     require_conservative,
     work,
@@ -214,8 +213,7 @@ def scan_until_regular(
     running = lambda: (starts.fate == 0) & (stop < 0)  # noqa: E731
     drive(call, running, periods, N, progress, "scan", chunk, boundaries=hz)
     fate = starts.fate
-    exit_period = exit_periods(fate, starts.when, N)
-    amp = np.where(fate == Fate.PULL_IN, np.maximum(starts.amp, 1.0), starts.amp)
+    exit_period, amp = exits_and_amplitudes(fate, starts.when, starts.amp, N)
     shape = starts.shape
     result = ScanResult(
         params,

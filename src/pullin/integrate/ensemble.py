@@ -94,6 +94,15 @@ class EnsembleState:
 ChunkHook = Callable[[EnsembleState], None]
 
 
+def exits_and_amplitudes(fate, when, amp, steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """From a kernel's final state: each start's exit period from the step that labelled it
+    (-1 for a start that has not left: BOUNDED, or captured by an attractor), and its
+    amplitude, the plate's 1 at least for a start that pulled in."""
+    dead = (fate == Fate.PULL_IN) | (fate == Fate.ESCAPED)
+    exit_period = np.where(dead, (when + steps - 1) // steps, -1)
+    return exit_period, np.where(fate == Fate.PULL_IN, np.maximum(amp, 1.0), amp)
+
+
 def initial_conditions(x0, v0) -> tuple[np.ndarray, np.ndarray]:
     """(x0, v0) broadcast to float arrays of one shape, checked: finite, x0 < 1, not empty."""
     try:
@@ -247,9 +256,7 @@ def run_ensemble(
             state.done = done
             if hook is not None:
                 hook(state)
-    dead = (fate == Fate.PULL_IN) | (fate == Fate.ESCAPED)
-    exit_period = np.where(dead, (when + N - 1) // N, -1)
-    amp = np.where(fate == Fate.PULL_IN, np.maximum(amp, 1.0), amp)
+    exit_period, amp = exits_and_amplitudes(fate, when, amp, N)
     result = ScanResult(
         params,
         periods,
@@ -316,6 +323,13 @@ def scan(
     ScanResult
         Each start's fate, exit period, amplitude and last section state.
     """
+    options = dict(
+        steps_per_period=steps_per_period,
+        scheme=scheme,
+        pull_in_x=pull_in_x,
+        escape_x=escape_x,
+        progress=progress,
+    )
     if stop_regular:
         if backend != "cpu":
             raise ValueError(
@@ -326,31 +340,10 @@ def scan(
         from ..orbits.shooting import OrbitNotFound
 
         try:
-            return scan_until_regular(
-                params,
-                x0,
-                v0,
-                periods,
-                steps_per_period=steps_per_period,
-                scheme=scheme,
-                pull_in_x=pull_in_x,
-                escape_x=escape_x,
-                progress=progress,
-            ).result
+            return scan_until_regular(params, x0, v0, periods, **options).result
         except OrbitNotFound:
             pass  # no central T orbit to measure rotation about: nothing can stop early
-    return run_ensemble(
-        params,
-        x0,
-        v0,
-        periods,
-        steps_per_period=steps_per_period,
-        scheme=scheme,
-        pull_in_x=pull_in_x,
-        escape_x=escape_x,
-        progress=progress,
-        backend=backend,
-    )
+    return run_ensemble(params, x0, v0, periods, backend=backend, **options)
 
 
 def stroboscopic_map(params: Params, x0, v0, periods: int = 1, **options) -> ScanResult:
