@@ -111,43 +111,51 @@ def section_view(omega: float | None = None, *, profile: str = "paper"):
 
 def amplitude_view(*, profile: str = "paper"):
     """Notebook 04's amplitude map (Fig. 3) from the cache."""
-    from ..widgets.base import CachedView
-
     p = paper_parameters("04_amplitudes", profile)
-    params = _model(p)
-    X, V = _grid(p)
-    inputs = {"params": params, "x0": X, "v0": V, "periods": p["periods"]}
-    inputs |= {"N": p["steps_per_period"], "stop": p["stop_regular"]}
-    return CachedView(
+    return _map_view(
         f"paper-scale map of notebook 04 ({p['grid']}^2, {p['periods']} periods)",
-        params,
-        p["periods"],
-        tuple(map(float, p["x_range"])),
-        tuple(map(float, p["v_range"])),
-        p["grid"],
-        _stored("amplitude", inputs, "pullin.integrate"),
+        p,
+        _model(p),
+        "amplitude",
+        "pullin.integrate",
+        N=p["steps_per_period"],
+        stop=p["stop_regular"],
     )
 
 
 def basin_view(*, profile: str = "paper"):
     """Notebook 05's basin map (Fig. 7, at its ``c`` and ``periods``) from the cache."""
-    from ..widgets.base import CachedView
-
     p = paper_parameters("05_basins", profile)
     params = _model(p, c=p["c"])
-    X, V = _grid(p)
-    inputs = {"params": params, "x0": X, "v0": V, "periods": p["periods"]}
-    inputs |= {"N": p["steps_per_period"], "discover": p["discover_samples"]}
-    inputs["seeds"] = tuple(map(float, p["x_range"]))
-    return CachedView(
+    return _map_view(
         f"paper-scale basin map of notebook 05 (c = {params.c:g}, {p['grid']}^2, "
         f"{p['periods']} periods)",
+        p,
+        params,
+        "basins",
+        "pullin.basins",
+        N=p["steps_per_period"],
+        discover=p["discover_samples"],
+        seeds=tuple(map(float, p["x_range"])),
+    )
+
+
+def _map_view(what: str, p: dict, params, name: str, code: str, **inputs):
+    """The CachedView of a map notebook's grid (``_grid``): the cache entry ``name`` of
+    ``code`` under the inputs its notebook stores the map with (the model, the grid, the
+    periods, then ``inputs`` in order)."""
+    from ..widgets.base import CachedView
+
+    X, V = _grid(p)
+    key = {"params": params, "x0": X, "v0": V, "periods": p["periods"], **inputs}
+    return CachedView(
+        what,
         params,
         p["periods"],
         tuple(map(float, p["x_range"])),
         tuple(map(float, p["v_range"])),
         p["grid"],
-        _stored("basins", inputs, "pullin.basins"),
+        _stored(name, key, code),
     )
 
 
