@@ -18,12 +18,9 @@ from numpy.typing import ArrayLike
 
 from ._extras import require
 from .cache import cache_path, cached
-from .chaos.classify import Chaos, classify
 from .fates import Fate
-from .integrate.ensemble import scan
-from .integrity import gim, integrity_factor
+from .integrity import gim, integrity_factor, safe_sets
 from .model import Params
-from .orbits.shooting import OrbitNotFound, central_orbit
 
 ATLAS_KEYS = (
     "safe_fraction",
@@ -70,20 +67,8 @@ def tile(
         vs = np.linspace(*spec.v_range, spec.grid)
         X, V = np.meshgrid(xs, vs)
         N = spec.steps_per_period
-        regular = None
-        if spec.c == 0:
-            try:
-                centre = central_orbit(p, steps_per_period=N).points[0]
-            except OrbitNotFound:
-                centre = None
-            if centre is not None:
-                chaos = classify(
-                    p, X, V, spec.periods, steps_per_period=N, center=centre, progress=False
-                )
-                regular = chaos.label == Chaos.REGULAR
-                res = chaos.as_scan()
-        if regular is None:
-            res = scan(p, X, V, spec.periods, steps_per_period=N, progress=False)
+        found = safe_sets(p, X, V, spec.periods, steps_per_period=N, progress=False)
+        res, regular = found.scan, found.regular
         safe = res.fate == Fate.BOUNDED
         return {
             "safe_fraction": gim(safe, xs, vs),

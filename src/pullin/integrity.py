@@ -27,7 +27,7 @@ from scipy.ndimage import distance_transform_edt
 from .basins import AttractorMapper
 from .chaos.classify import Chaos, classify
 from .fates import Fate
-from .integrate.ensemble import scan
+from .integrate.ensemble import ScanResult, scan
 from .model import Params
 from .orbits.shooting import OrbitNotFound, central_orbit
 
@@ -192,6 +192,49 @@ EROSION_COLUMNS = (
 )
 
 
+@dataclass(frozen=True)
+class SafeSets:
+    """``safe_sets``' answer: the fates of the scan, the REGULAR starts (None where they were
+    not classified) and the central T point the rotation is measured about (None where there is
+    no central T orbit)."""
+
+    scan: ScanResult
+    regular: np.ndarray | None
+    centre: np.ndarray | None
+
+
+def safe_sets(
+    params: Params,
+    x0,
+    v0,
+    periods: int,
+    *,
+    steps_per_period: int,
+    backend: str = "cpu",
+    progress: bool | None = None,
+) -> SafeSets:
+    """The bounded starts after ``periods`` and, at c = 0 on the CPU with a central T orbit,
+    their regular part from the same integration (``classify`` about the orbit's T point);
+    otherwise ``scan`` alone (on ``backend``)."""
+    centre = None
+    if params.c == 0:
+        try:
+            centre = central_orbit(params, steps_per_period=steps_per_period).points[0]
+        except OrbitNotFound:
+            pass
+    if centre is not None and backend == "cpu":
+        chaos = classify(
+            params, x0, v0, periods, steps_per_period=steps_per_period, center=centre,
+            progress=progress,
+        )  # fmt: skip
+        return SafeSets(chaos.as_scan(), chaos.label == Chaos.REGULAR, centre)
+    res = scan(
+        params, x0, v0, periods, steps_per_period=steps_per_period, backend=backend,
+        progress=progress,
+    )  # fmt: skip
+    return SafeSets(res, None, centre)
+
+
 def _inside(z, xs, vs) -> bool:
     return bool(xs[0] <= z[0] <= xs[-1] and vs[0] <= z[1] <= vs[-1])
 
@@ -224,20 +267,12 @@ def erosion_profile(
     for omega in omegas:
         for f in fs:
             p0 = Params(alpha=alpha, Vd=Vd, f=f, omega=omega)
-            try:
-                centre = central_orbit(p0, steps_per_period=N).points[0]
-            except OrbitNotFound:
-                centre = None
-            regular = None
-            if centre is not None and backend == "cpu":
-                chaos = classify(p0, X, V, bounded_periods, steps_per_period=N, center=centre)
-                safe, regular = chaos.fate == Fate.BOUNDED, chaos.label == Chaos.REGULAR
-            else:
-                scanned = scan(p0, X, V, bounded_periods, steps_per_period=N, backend=backend)
-                safe = scanned.fate == Fate.BOUNDED
+            found = safe_sets(p0, X, V, bounded_periods, steps_per_period=N, backend=backend)
+            centre = found.centre
             inside = centre is not None and _inside(centre, xs, vs)
             sets = {}
-            for name, mask in (("bounded", safe), ("regular", regular)):
+            safe = found.scan.fate == Fate.BOUNDED
+            for name, mask in (("bounded", safe), ("regular", found.regular)):
                 if mask is None:
                     sets[name] = (math.nan,) * 3
                     continue
