@@ -12,6 +12,8 @@ UV_VERSION := 0.13.15
 # numba compiles once and caches in the project, not in site-packages
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 export PULLIN_CACHE_DIR ?= $(CURDIR)/build/cache
+# the checkout every command works in: this folder, never where the package was installed from
+export PULLIN_ROOT := $(CURDIR)
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
@@ -25,9 +27,9 @@ NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
 EXECUTED := $(NOTEBOOKS:%=build/executed/$(PROFILE)/%.ipynb)
 # content stamps, rewritten (while make reads this file) only when what a notebook depends on
 # changed: its source, its params file, the package modules it imports, the lock
-$(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE))
+$(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE) --root "$(CURDIR)")
 
-.PHONY: help env browser test figures report reproduce profile sync lab bench lint lock clean
+.PHONY: help env browser ghostscript test figures report reproduce profile sync lab bench lint lock clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*?## ' $(MAKEFILE_LIST) | awk -F':.*?## ' '{printf "  make %-10s %s\n", $$1, $$2}'
@@ -44,7 +46,7 @@ $(STAMP): environment.lock pyproject.toml
 	$(PY) -c "import numba, numpy, pullin; print('env ok: numba', numba.__version__, 'numpy', numpy.__version__)"
 	touch $@
 
-test: env browser ## run the test suite (small grids; builds the env, installs chromium if missing)
+test: env browser ghostscript ## run the test suite (small grids; builds the env, installs chromium and ghostscript if missing)
 	$(PY) -m pytest
 
 # the end-to-end tests drive Debian's chromium (playwright from the lock downloads no browser)
@@ -55,7 +57,15 @@ browser: ## install Debian's chromium for the browser tests if it is missing (ap
 	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq chromium >/dev/null; }
 	@chromium --version 2>/dev/null
 
-figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), build/figures/<profile>/ (other profiles)
+# the referee of `make reproduce` renders PDFs with ghostscript to compare them as images
+ghostscript: ## install Debian's ghostscript (PDF comparison in reproduce and the tests) if it is missing
+	@command -v gs >/dev/null || { \
+	  if [ "$$(id -u)" = 0 ]; then sudo=; else sudo=sudo; fi; \
+	  echo "installing Debian's ghostscript (apt-get)"; \
+	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq ghostscript >/dev/null; }
+	@echo "ghostscript $$(gs --version)"
+
+figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), figures/quick/ (quick), build/figures/<profile>/ (others)
 	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"
 
 # a notebook reruns when its content stamp changed; the executed copy appears only when the
@@ -68,9 +78,11 @@ build/executed/$(PROFILE)/%.ipynb: build/stamps/$(PROFILE)/%.digest | $(STAMP)
 report: $(EXECUTED) | $(STAMP) ## the executed notebooks as a static site: build/report/ (paper), build/report/<profile>/
 	$(PY) -m pullin.paper.report --profile $(PROFILE)
 
-reproduce: env ## rerun the paper profile from scratch in a temporary directory and compare every file with figures/ (sha256)
+# EMULATE=1: as another CPU would (numba for another target, numpy's SIMD dispatch narrowed)
+EMULATE ?=
+reproduce: env ghostscript ## rerun PROFILE (paper, quick) from scratch in a temporary folder and judge every file against the committed one: identical, within tolerance or different (EMULATE=1: as another CPU)
 	@tmp=$$(mktemp -d); echo "reproducing into $$tmp"; \
-	$(PY) -m pullin.paper.pipeline --reproduce $$tmp --profile $(PROFILE)
+	$(PY) -m pullin.paper.pipeline --reproduce $$tmp --profile $(PROFILE) $(if $(EMULATE),--emulate)
 
 profile: ## the slowest cells of each executed notebook of PROFILE (from papermill's cell timings)
 	@$(PY) -c "import sys; from pullin.paper.pipeline import timing_table; [print(timing_table(p)) for p in sys.argv[1:]]" $(wildcard build/executed/$(PROFILE)/[0-9]*.ipynb)

@@ -95,7 +95,7 @@ A = graphene.a_alpha_check(np.concatenate([[0.0], np.geomspace(1e-4, 20.0, cfg.a
 print(f"closed form vs maximisation: largest relative difference {A.relative_difference.max():.1e}")
 print(f"alpha = 0: A = {A.closed_form[0]:.15f}, 4/27 = {4 / 27:.15f}")
 assert A.relative_difference.max() < 1e-9 and abs(A.closed_form[0] - 4 / 27) < 1e-15
-out.table(
+written = out.table(
     "a_alpha",
     {
         "alpha": A.alpha,
@@ -103,10 +103,10 @@ out.table(
         "A_alpha_maximisation": A.maximisation,
         "relative_difference": A.relative_difference,
         "A_alpha_printed_eq_3_3": A.printed,
+        "printed_relative_difference": np.abs(A.printed / A.maximisation - 1),
     },
-    fmt=".15g",
 )
-out.figure(figures.a_alpha_figure(A), "a_alpha")
+out.figure(figures.a_alpha_figure(written), "a_alpha")
 
 # %% [markdown]
 # ## SKNW19: the dynamic pull-in voltage at constant voltage
@@ -133,7 +133,6 @@ out.table(
         "relative_difference": S.relative_difference,
         "A_alpha_static": S.static,
     },
-    fmt=".12g",
 )
 out.figure(figures.sknw19_figure(S), "sknw19_pull_in")
 

@@ -151,8 +151,7 @@ for w, kind, orbit in zip(branch.values, branch.kinds, orbits, strict=True):
     for k, (x, v) in enumerate(orbit.points):
         for key, value in zip(drift, (w, k, kind.name, x, v, np.hypot(x, v)), strict=True):
             drift[key].append(value)
-out.table("pss_3T_drift", drift)
-drift = {k: np.array(v) for k, v in drift.items()}
+drift = {k: np.array(v) for k, v in out.table("pss_3T_drift", drift).items()}
 end = branch.folds[0] if branch.folds else None
 print("3T branch ends" + (f" at omega = {end.value:.5f}" if end else f": {branch.end}"))
 background = sections(1.3 if 1.3 in cfg.omegas else cfg.omegas[0])

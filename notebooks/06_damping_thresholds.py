@@ -247,10 +247,13 @@ for n in (3, 4):
         f"{n}T fold followed over omega in [{table[sel, 1].min():.4f}, {table[sel, 1].max():.4f}]"
     )
 columns = ("period", "omega", "c_fold", "x", "v")
-out.table(
+written = out.table(
     "fold_curves",
     {k: table[:, i].astype(int) if k == "period" else table[:, i] for i, k in enumerate(columns)},
 )
+for n in (3, 4):  # the figure draws the curves as written
+    sel = written["period"] == n
+    curves[n] = (written["omega"][sel], written["c_fold"][sel])
 (orbit3,) = families[cfg.study_omega, 3]
 branch3 = continue_orbit(
     orbit3, "omega", cfg.end_omega_max, max_step=0.05, bounds=(1.2, cfg.end_omega_max)

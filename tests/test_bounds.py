@@ -90,7 +90,10 @@ def test_free_period_against_dop853_events(alpha, fraction):
         return y[1]
 
     upward.direction = 1
-    sol = solve_ivp(rhs(p), (0, 30), [0, 0], "DOP853", rtol=1e-12, atol=1e-14, events=upward)
+    # an event is a sign change of v between steps' ends: steps of at most 1 (half a period is
+    # >= pi) hold at most one turning point each, whatever steps the solver picks
+    tol = dict(rtol=1e-12, atol=1e-14, max_step=1.0)
+    sol = solve_ivp(rhs(p), (0, 30), [0, 0], "DOP853", events=upward, **tol)
     t_events = sol.t_events[0]
     assert_allclose(t_events[1] - t_events[0], period, rtol=1e-9)
     assert period >= 2 * np.pi > np.pi  # the lemma's T >= pi holds with a factor 2 to spare

@@ -273,3 +273,25 @@ def test_bad_input_is_refused_with_a_reason(p13):
         classify(p13, [1.2], [0.0], 100)
     with pytest.raises(ValueError, match="finite point"):
         classify(p13, [0.1], [0.0], 100, center=(np.nan, 0.0))
+
+
+def test_a_horizon_too_large_for_memory_is_refused_up_front(p13, monkeypatch):
+    """The checkpoints' weight tables grow with the horizon (a row of M weights for a horizon
+    of 2 M periods): ``scan(..., stop_regular=True)`` at 10^9 periods on a 100^2 grid would
+    need 335 GiB. It, ``classify`` and ``weight_tables`` are refused before anything is
+    allocated, in one line naming periods (or the horizon), the memory and the limit."""
+    import pullin.integrate.ensemble as ensemble
+    from pullin.chaos.birkhoff import weight_tables
+
+    monkeypatch.setattr(ensemble, "memory_limit", lambda: 16 * 2**30)
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 100), np.linspace(-0.4, 0.4, 100))
+    limit = r", over the limit of 16\.0 GiB \(this machine's memory\): use a shorter horizon"
+    with pytest.raises(ValueError, match=r"^periods = 1000000000 needs 33\d\.\d GiB .*" + limit):
+        scan(p13, X, V, 10**9, stop_regular=True)
+    with pytest.raises(ValueError, match=r"^horizons up to 20000000000 needs 149\.0 GiB"):
+        scan_until_regular(p13, X, V, 10**9, horizons=[200, 2 * 10**10])
+    with pytest.raises(ValueError, match=r"^periods = 1000000000 needs \d+\.\d GiB .*" + limit):
+        classify(p13, X, V, 10**9)
+    with pytest.raises(ValueError, match=r"^a horizon of 2000000000 periods needs 22\.4 GiB"):
+        weight_tables(np.array([200, 10**9, 2 * 10**9]))
+    assert weight_tables(np.array([4, 8]))[0].shape == (2, 4)

@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -18,6 +20,7 @@ from pullin.orbits import (
     procedure_damping,
     symmetric_orbits,
 )
+from pullin.paper.pins import TOLERANCES
 
 
 @pytest.fixture(scope="module")
@@ -129,6 +132,47 @@ def test_fold_curve_follows_the_fold_in_omega_at_its_own_steps(omega13, N):
         assert fd.steps_per_period == N and fd.residual < 1e-9
         m = map_jacobian(fd.params, *fd.point, 3, steps_per_period=N)
         assert abs(np.linalg.det(m.jacobian - np.eye(2))) < 1e-7
+
+
+def test_fold_curve_records_lattice_points_whatever_the_last_bits_of_its_start(fold3):
+    """The omegas of fold_curve are 1.3 + j step / 2^m, computed from j (no regrowth after a
+    refinement), the same for a start moved in its last bits (point by 1e-12, c* by 1e-12
+    relative), and the curve ends at the first point of the finest lattice that fails: here
+    1.38, past the 3T orbit's end at 1.3796, after 1.32, 1.34, 1.36, 1.37 and 1.375."""
+    curve = fold_curve(fold3, 1.38, step=0.02, refinements=2)
+    omegas = curve.omegas
+    j = np.rint((omegas - 1.3) / (0.02 / 4)).astype(int)
+    assert omegas.tolist() == [1.3 + k * 0.02 / 4 for k in j.tolist()]
+    assert j.tolist() == [0, 4, 8, 12, 14, 15]
+    with pytest.raises(OrbitNotFound):
+        locate_fold(fold3.params.replace(omega=1.38), 3, "c", curve.folds[-1].point, 1e-3)
+    moved = replace(fold3, point=fold3.point + 1e-12, value=fold3.value * (1 + 1e-12))
+    again = fold_curve(moved, 1.38, step=0.02, refinements=2)
+    assert again.omegas.tolist() == omegas.tolist()
+    assert_allclose(again.c_fold, curve.c_fold, rtol=1e-9)
+    assert_allclose([fd.point for fd in again.folds], [fd.point for fd in curve.folds], atol=1e-9)
+    with pytest.raises(ValueError, match="refinements = -1"):
+        fold_curve(fold3, 1.38, refinements=-1)
+    with pytest.raises(ValueError, match="step = 0"):
+        fold_curve(fold3, 1.38, step=0.0)
+
+
+def test_the_4T_fold_curve_has_the_same_rows_for_a_start_moved_in_its_last_bits():
+    """Notebook 06's 4T fold curve (omega = 1.21 up, N = 128, its step): the tail, where
+    locate_fold is ill-conditioned and the old adaptive step took another path on another CPU,
+    has the same omegas for a start moved by -+1e-10 (another machine's rounding is 1e-16 to
+    1e-10), and c* agrees within the fold pin."""
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.21)
+    (orbit,) = [o for o in symmetric_orbits(p, 4, steps_per_period=128) if o.stable]
+    start = critical_damping(p, 4, orbit.points[0], steps_per_period=128)
+    step = round(1.38 - 1.2, 12) / 37
+    curve = fold_curve(start, 1.38, step=step)
+    assert curve.omegas.size == 10 and curve.omegas[-1] == pytest.approx(1.2185135, abs=1e-7)
+    for eps in (-1e-10, 1e-10):
+        moved = replace(start, point=start.point + eps, value=start.value * (1 + eps))
+        again = fold_curve(moved, 1.38, step=step)
+        assert again.omegas.tolist() == curve.omegas.tolist()
+        assert_allclose(again.c_fold, curve.c_fold, rtol=TOLERANCES["fold"].tolerance)
 
 
 def test_continuation_in_omega_ends_where_the_3T_orbit_meets_the_T_orbit():

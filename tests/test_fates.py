@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from pullin import Fate, Params, fate_rule, scan
 from pullin.fates import VELOCITY_PULL_IN_X, initial_fates
 from pullin.model import restoring_force
-from pullin.reference import dop853_fate, rhs
+from pullin.reference import dop853_fate
 
 PLATE = 1 - 1e-3  # DOP853 must carry a PULL_IN trajectory past x = 0.999
 
@@ -62,6 +62,26 @@ def test_the_velocity_certificate_is_a_proof_in_the_worst_case():
             got, _, _ = dop853_fate(off, x, v, 2, PLATE, -math.inf, rtol=1e-12, atol=1e-14)
             assert got == Fate.PULL_IN
             assert initial_fates(np.array([x]), np.array([0.5 * v]), rule)[0] == Fate.BOUNDED
+
+
+@pytest.mark.parametrize("v0", [0.3, 0.7])
+def test_the_dop853_oracle_sees_an_excursion_between_its_steps(v0):
+    """V = 0, c = 0: H = v^2/2 + x^2/2 - alpha |x|^3/3 is conserved, so from (0, v0) the largest
+    x solves x^2/2 - alpha x^3/3 = v0^2/2. A threshold 1e-7 below it is crossed for about 1e-3
+    time units per swing, shorter than DOP853's steps (a terminal event sees no sign change
+    unless a step ends there): the oracle reports the crossing, on the first swing; 1e-7 above
+    it, none. The potential is even, so a threshold 1e-7 above the smallest x = -max is an
+    escape, half an oscillation later (at 3x the time of the first: quarter periods), and one
+    1e-7 below it is not."""
+    p = Params(alpha=0.5, Vd=0.0, f=0.0, omega=1.3, c=0.0)
+    top = brentq(lambda x: x**2 / 2 - p.alpha * x**3 / 3 - v0**2 / 2, 0.0, 1.0)
+    tol = dict(rtol=1e-12, atol=1e-14)
+    fate, t_top, _ = dop853_fate(p, 0.0, v0, 5, top - 1e-7, -math.inf, **tol)
+    assert fate == Fate.PULL_IN and 0 < t_top < math.pi
+    assert dop853_fate(p, 0.0, v0, 5, top + 1e-7, -math.inf, **tol)[0] == Fate.BOUNDED
+    fate, t, _ = dop853_fate(p, 0.0, v0, 5, PLATE, -top + 1e-7, **tol)
+    assert fate == Fate.ESCAPED and t == pytest.approx(3 * t_top, abs=5e-3)
+    assert dop853_fate(p, 0.0, v0, 5, PLATE, -top - 1e-7, **tol)[0] == Fate.BOUNDED
 
 
 def test_the_trap_when_the_voltage_never_vanishes():
@@ -149,9 +169,8 @@ def test_fates_agree_with_dop853_on_a_sample(paper, small_grid):
         x0, v0 = small_grid[0].flat[i], small_grid[1].flat[i]
         got, _, _ = dop853_fate(paper, x0, v0, 31, PLATE, -1e3)
         if res.fate.flat[i] == Fate.BOUNDED:
-            # bounded for 30 periods: DOP853 stays below the plate at least that long
-            sol = solve_ivp(rhs(paper), (0, 30 * paper.period), [x0, v0], "DOP853", rtol=1e-10)
-            assert sol.y[0].max() < PLATE
+            # bounded for 30 periods: DOP853's dense x(t) stays below the plate that long
+            assert dop853_fate(paper, x0, v0, 30, PLATE, -1e3)[0] == Fate.BOUNDED
         else:
             assert got == res.fate.flat[i]
 

@@ -2,7 +2,10 @@
 scheme, Liouville's area contraction measured on the map itself, time reversal and energy
 conservation; the step's resolution check, chunking and interruption."""
 
+import itertools
+import json
 import math
+import select
 import signal
 import subprocess
 import sys
@@ -15,6 +18,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 
 from pullin import Fate, Params, map_jacobian, scan, section_orbits, stroboscopic_map
 from pullin.integrate import SCHEME_ORDER, run_ensemble
+from pullin.integrate.ensemble import CALL_SECONDS
 from pullin.integrate.schemes import MAX_STEP, SCHEMES, tables
 from pullin.model import force, force_and_derivative
 from pullin.reference import dop853_sections, rhs
@@ -264,24 +268,41 @@ def test_the_step_must_resolve_the_natural_period():
 
 
 def test_an_interrupt_lands_within_a_second_of_work(tmp_path):
-    """Ctrl-C on a long scan: the driver calls the kernel in chunks of about a quarter second,
-    so SIGINT is handled within about one chunk (the old driver took 13 s). Measured in a
-    subprocess: the time from the signal to its exit, with a generous margin for a loaded
-    2-core machine."""
+    """Ctrl-C on a long scan: the driver sizes each kernel call from the rate measured on the
+    one before, aiming at a quarter second (CALL_SECONDS), so SIGINT is handled at the end of
+    the call under way (the old driver made one call of 13 s). The subprocess times its own
+    kernel calls: many before the signal, each sized by that rule (so none is long on any
+    machine), and from the signal to its exit at most the longest call plus 2 s to unwind.
+    The child restores Python's SIGINT handler (a shell that starts this in the background
+    hands SIGINT on ignored) and is killed if it outlives the test's timeouts."""
     script = tmp_path / "long_scan.py"
     script.write_text(
         textwrap.dedent(
             """
-            import numpy as np, sys
+            import json, signal, sys, time
+            import numpy as np
+            import pullin.integrate.ensemble as ensemble
             from pullin import Params, scan
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+            calls, kernel = [], ensemble.ensemble_kernel
+
+            def timed(*args):
+                started = time.perf_counter()
+                try:
+                    kernel(*args)
+                finally:
+                    calls.append((args[6], time.perf_counter() - started))
+
+            ensemble.ensemble_kernel = timed
             p = Params(0.5, 0.01, 0.3, 1.3)
             X, V = np.meshgrid(np.linspace(-0.3, 0.3, 300), np.linspace(-0.3, 0.3, 300))
             scan(p, X[:1, :4], V[:1, :4], 2)
+            calls.clear()
             print("ready", flush=True)
             try:
                 scan(p, X, V, 100000)
             except KeyboardInterrupt:
-                print("interrupted", flush=True)
+                print("interrupted", json.dumps(calls), flush=True)
                 sys.exit(3)
             """
         )
@@ -289,14 +310,29 @@ def test_an_interrupt_lands_within_a_second_of_work(tmp_path):
     with subprocess.Popen(
         [sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
     ) as proc:
-        assert proc.stdout.readline().strip() == "ready"
-        time.sleep(2.0)
-        sent = time.perf_counter()
-        proc.send_signal(signal.SIGINT)
-        rc = proc.wait(timeout=30)
-        latency = time.perf_counter() - sent
-        assert rc == 3 and proc.stdout.read().strip() == "interrupted"
-    assert latency < 5.0, f"the interrupt took {latency:.1f} s to land"
+        try:
+            ready, _, _ = select.select([proc.stdout], [], [], 300)
+            assert ready and proc.stdout.readline().strip() == "ready"
+            time.sleep(2.0)
+            sent = time.perf_counter()
+            proc.send_signal(signal.SIGINT)
+            rc = proc.wait(timeout=60)
+            latency = time.perf_counter() - sent
+            said = proc.stdout.read()
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    assert rc == 3 and said.startswith("interrupted "), said
+    calls = json.loads(said.split(" ", 1)[1])
+    assert len(calls) >= 4, f"{calls}: too few kernel calls in the 2 s before the signal"
+    for (k, elapsed), (k_next, _) in itertools.pairwise(calls):
+        aimed = max(1, min(4 * k, k * CALL_SECONDS / elapsed))  # timed here a little longer
+        assert k_next <= 1.01 * aimed + 1, f"{k_next} periods after {k} in {elapsed:.2f} s"
+    longest = max(elapsed for _, elapsed in calls)
+    assert latency < longest + 2.0, (
+        f"the interrupt took {latency:.1f} s, the longest call {longest:.1f} s"
+    )
 
 
 @pytest.mark.parametrize(
@@ -325,3 +361,21 @@ def test_scan_rejects_bad_input(paper, kwargs, error, words):
 def test_scan_rejects_negative_damping_through_params():
     with pytest.raises(ValueError, match=r"Params\.c = -0.1 is out of range"):
         scan(Params(0.5, 0.01, 0.3, 1.3, c=-0.1), 0.1, 0.0, 3)
+
+
+def test_recorded_sections_that_would_not_fit_in_memory_are_refused_up_front(monkeypatch):
+    """``record=True`` keeps every section state, (n, periods + 1, 2) floats: a horizon that
+    makes them larger than the machine's memory is refused before anything is allocated, in
+    one line naming periods, the memory needed and the limit."""
+    import pullin.integrate.ensemble as ensemble
+
+    assert ensemble.memory_limit() > 2**27
+    monkeypatch.setattr(ensemble, "memory_limit", lambda: 16 * 2**30)
+    p = Params(0.5, 0.01, 0.3, 1.3)
+    with pytest.raises(ValueError) as refused:
+        section_orbits(p, np.zeros(1000), np.zeros(1000), 10**9)
+    message = str(refused.value)
+    assert "\n" not in message
+    assert message.startswith("periods = 1000000000 needs 14901.2 GiB for the section states")
+    assert "over the limit of 16.0 GiB" in message
+    assert len(section_orbits(p, [0.1], [0.0], 3)[0].points) == 4  # small ones still run

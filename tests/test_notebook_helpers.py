@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from pullin import OrbitNotFound
+from pullin.paper import tables
 from pullin.paper.notebook import (
     Outputs,
     ParameterError,
@@ -130,18 +131,22 @@ def test_figures_are_byte_identical_from_run_to_run(tmp_path):
 
 def test_outputs_declares_writes_and_checks(tmp_path):
     out = Outputs(str(tmp_path), "nb", figures=["f"], tables=["t"])
-    text = out.table("t", {"a": [1, 2.5], "name": ["x", "y"], "b": [float("nan"), None]})
-    assert text == "a,name,b\n1,x,\n2.5,y,\n"
+    schema = {"a": tables.relative(1e-2, "4 digits"), "name": tables.LABEL, "b": tables.LABEL}
+    written = out.table(
+        "t", {"a": [1, 2.54321], "name": ["x", "y"], "b": [float("nan"), None]}, schema
+    )
+    assert (out.staging / "t.csv").read_text() == "a,name,b\n1,x,\n2.543,y,\n"
+    assert written["a"].tolist() == [1.0, 2.543] and written["name"] == ["x", "y"]
     assert not (tmp_path / "t.csv").exists()  # staged until finish()
     with pytest.raises(ValueError, match="not declared"):
-        out.table("other", {"a": [1]})
+        out.table("other", {"a": [1]}, schema)
     with pytest.raises(RuntimeError, match=r"declared but not written: f\.pdf, f\.png"):
         out.finish()
     out.figure(_figure(), "f")
     plt.close("all")
     manifest = out.finish()
     assert sorted(manifest["files"]) == ["f.pdf", "f.png", "t.csv"]
-    assert read_table(tmp_path / "t.csv")["a"].tolist() == [1.0, 2.5]
+    assert read_table(tmp_path / "t.csv")["a"].tolist() == [1.0, 2.543]
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "f.pdf",
         "f.png",
@@ -154,11 +159,11 @@ def test_a_run_that_fails_before_finish_changes_nothing(tmp_path):
     """The outputs of a failed notebook never reach figure_dir: the previous ones stay."""
     (tmp_path / "t.csv").write_text("old\n")
     out = Outputs(str(tmp_path), "nb", tables=["t"])
-    out.table("t", {"a": [1]})
+    out.table("t", {"a": [1]}, {"a": tables.LABEL})
     del out  # the notebook failed here
     assert (tmp_path / "t.csv").read_text() == "old\n"
     again = Outputs(str(tmp_path), "nb", tables=["t"])  # the rerun clears the stale staging
-    again.table("t", {"a": [2]})
+    again.table("t", {"a": [2]}, {"a": tables.LABEL})
     again.finish()
     assert (tmp_path / "t.csv").read_text() == "a\n2\n"
     assert not any(p.name.startswith(".") for p in tmp_path.iterdir())

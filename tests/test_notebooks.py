@@ -81,22 +81,28 @@ def test_notebook_runs_under_the_quick_profile(notebook, tmp_path, monkeypatch):
     assert on_disk == set(manifest["files"]), "undeclared or temporary files left behind"
 
 
-def test_figures_hold_only_what_the_parameters_determine():
-    """No wall-clock timing in figures/ (a benchmark prints those): every committed file is
-    declared by a notebook's manifest, and no table has a column of seconds."""
+@pytest.mark.parametrize("folder", ["figures", "figures/quick"])
+def test_figures_hold_only_what_the_parameters_determine(folder):
+    """No wall-clock timing in figures/ or figures/quick/ (a benchmark prints those): every
+    committed file is declared by a notebook's manifest, and no table has a column of
+    seconds."""
+    folder = ROOT / folder
     declared = set()
-    for manifest in (ROOT / "figures").glob("*.manifest.json"):
+    for manifest in folder.glob("*.manifest.json"):
         declared |= set(json.loads(manifest.read_text())["files"]) | {manifest.name}
-    assert {p.name for p in (ROOT / "figures").iterdir() if not p.name.startswith(".")} == declared
-    for csv in (ROOT / "figures").glob("*.csv"):
+    files = {p.name for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")}
+    assert files == declared
+    assert {p.name for p in folder.iterdir() if p.is_dir()} <= {"quick"}
+    for csv in folder.glob("*.csv"):
         header = csv.read_text().splitlines()[0].lower()
         assert not re.search(r"wall|seconds|\btime\b|_s\b", header), csv.name
 
 
-def test_committed_tables_have_no_duplicate_rows():
+@pytest.mark.parametrize("folder", ["figures", "figures/quick"])
+def test_committed_tables_have_no_duplicate_rows(folder):
     """One row per orbit point, per parameter, per case: pss_chains.csv once had every orbit's
     points twice (notebook 03 appended them before and after its plotting branch)."""
-    for csv in (ROOT / "figures").glob("*.csv"):
+    for csv in (ROOT / folder).glob("*.csv"):
         rows = csv.read_text().splitlines()[1:]
         assert len(rows) == len(set(rows)), f"{csv.name} has duplicated rows"
 

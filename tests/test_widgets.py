@@ -38,15 +38,19 @@ def _inside(ax, points) -> bool:
 
 
 def test_debouncer_coalesces_calls_in_a_running_loop():
+    """Five calls within the delay, the loop run between them, make one call. No wall-clock
+    race: the burst yields to the loop without sleeping (it takes microseconds against the
+    0.25 s delay), and the timer of the delay fires before the later sleep's (the loop runs
+    due timers in deadline order), however loaded the machine."""
     calls, errors = [], []
-    bounce = Debouncer(lambda: calls.append(1), 0.05, errors.append)
+    bounce = Debouncer(lambda: calls.append(1), 0.25, errors.append)
 
     async def burst():
         for _ in range(5):  # a slider moved five times within the delay
             bounce()
-            await asyncio.sleep(0.005)
+            await asyncio.sleep(0)
         assert bounce.pending and not calls
-        await asyncio.sleep(0.2)
+        await asyncio.sleep(0.3)
 
     asyncio.run(burst())
     assert calls == [1] and not errors and not bounce.pending

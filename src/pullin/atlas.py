@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._extras import require
-from .cache import cache_path, cached
+from .cache import cached, is_cached
 from .fates import Fate
 from .integrity import gim, integrity_factor, safe_sets
 from .model import Params
@@ -91,7 +91,7 @@ def missing_tiles(spec: AtlasSpec, omegas, fs, cache_dir: str) -> list[tuple[flo
         (w, f)
         for w in omegas
         for f in fs
-        if not cache_path("atlas", _inputs(spec, w, f), cache_dir, __name__).is_file()
+        if not is_cached("atlas", _inputs(spec, w, f), code=__name__, directory=cache_dir)
     ]
 
 

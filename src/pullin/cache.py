@@ -4,6 +4,11 @@ on (the import closure of ``code``: an edit elsewhere, e.g. in the widgets, keep
 and of the numpy, scipy and numba versions. Written to a temporary file and renamed, so an
 interrupted run leaves no half-written entry and a rerun is instant.
 
+Each entry has its sha256 beside it (``<entry>.sha256``, as ``sha256sum`` writes it), checked
+before the entry is used: a truncated or altered entry, or one without its checksum, is
+reported in one line (logger ``pullin.cache``, shown on stderr when logging is not set up),
+moved aside to ``<entry>.corrupt`` and recomputed.
+
 ``cached`` stores a dict of arrays; ``cached_result`` a result dataclass (``ScanResult``,
 ``BasinResult``, ...: fields that are arrays, numbers, strings, tuples of those, or such
 dataclasses again)."""
@@ -15,7 +20,9 @@ import functools
 import hashlib
 import importlib
 import json
+import logging
 import os
+import zipfile
 from collections.abc import Callable, Iterable, Mapping
 from importlib.metadata import version
 from pathlib import Path
@@ -26,6 +33,9 @@ from . import _deps
 
 PACKAGE = Path(__file__).resolve().parent
 VERSIONED = ("numpy", "scipy", "numba", "llvmlite")
+CHECKSUM = ".sha256"  # the suffix of an entry's checksum file
+CORRUPT = ".corrupt"  # the suffix of an entry moved aside
+log = logging.getLogger(__name__)
 
 
 @functools.lru_cache(maxsize=64)
@@ -91,12 +101,68 @@ def cache_path(
     return folder / f"{name}-{cache_key(inputs, code)}.npz"
 
 
+def checksum_path(path: str | os.PathLike) -> Path:
+    """Where the sha256 of the entry at ``path`` is stored."""
+    path = Path(path)
+    return path.with_name(path.name + CHECKSUM)
+
+
+def _sha256(path: Path) -> str:
+    with open(path, "rb") as handle:
+        return hashlib.file_digest(handle, "sha256").hexdigest()
+
+
 def _store(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     with open(tmp, "wb") as handle:
         np.savez(handle, **arrays)
-    os.replace(tmp, path)
+    digest = _sha256(tmp)
+    side = checksum_path(path)
+    side_tmp = side.with_name(f".{side.name}.{os.getpid()}.tmp")
+    side_tmp.write_text(f"{digest}  {path.name}\n")
+    os.replace(tmp, path)  # an entry without its checksum yet is recomputed, never used
+    os.replace(side_tmp, side)
+
+
+def _problem(path: Path) -> str | None:
+    """Why the entry at ``path`` cannot be used (None: its checksum matches)."""
+    side = checksum_path(path)
+    if not side.is_file():
+        return f"no checksum file {side.name}"
+    fields = side.read_text(errors="replace").split()
+    if not fields or len(fields[0]) != 64:
+        return f"unreadable checksum file {side.name}"
+    digest = _sha256(path)
+    if digest != fields[0].lower():
+        return f"sha256 {digest[:12]}... is not the stored {fields[0][:12]}..."
+    return None
+
+
+def _set_aside(path: Path, reason: str) -> None:
+    """Report the bad entry at ``path`` in one line and move it (and drop its checksum) aside."""
+    aside = path.with_name(path.name + CORRUPT)
+    os.replace(path, aside)
+    checksum_path(path).unlink(missing_ok=True)
+    log.warning(
+        "cache entry %s is corrupt (%s): moved to %s, recomputing", path, reason, aside.name
+    )
+
+
+def _load(path: Path) -> dict[str, np.ndarray] | None:
+    """The arrays of the entry at ``path`` once its checksum is verified; None if there is
+    none, or if it is bad (then reported and moved aside)."""
+    if not path.is_file():
+        return None
+    reason = _problem(path)
+    if reason is None:
+        try:
+            with np.load(path, allow_pickle=False) as stored:
+                return {k: stored[k] for k in stored.files}
+        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as err:
+            reason = f"{type(err).__name__}: {err}"
+    _set_aside(path, reason)
+    return None
 
 
 def cached(
@@ -109,9 +175,9 @@ def cached(
 ) -> dict[str, np.ndarray]:
     """``compute()`` (a dict of arrays) the first time, the stored arrays afterwards."""
     path = cache_path(name, inputs, directory, code)
-    if path.is_file():
-        with np.load(path) as stored:
-            return {k: stored[k] for k in stored.files}
+    stored = _load(path)
+    if stored is not None:
+        return stored
     result = {k: np.asarray(v) for k, v in compute().items()}
     _store(path, result)
     return result
@@ -124,8 +190,10 @@ def is_cached(
     code: str | Iterable[str] = "pullin",
     directory: str | os.PathLike | None = None,
 ) -> bool:
-    """Whether an entry for these inputs is stored (an explorer says which it shows)."""
-    return cache_path(name, inputs, directory, code).is_file()
+    """Whether an entry for these inputs is stored with its checksum (an explorer says which it
+    shows; the checksum itself is verified when the entry is read)."""
+    path = cache_path(name, inputs, directory, code)
+    return path.is_file() and checksum_path(path).is_file()
 
 
 def _encode(value, key: str, arrays: dict):
@@ -180,11 +248,11 @@ def cached_result(
     """``compute()`` (a result dataclass) the first time, the stored result afterwards,
     rebuilt as the same dataclass with the same values."""
     path = cache_path(name, inputs, directory, code)
-    if path.is_file():
-        with np.load(path, allow_pickle=False) as stored:
-            arrays = {k: stored[k] for k in stored.files}
-        meta = json.loads(str(arrays.pop("__meta__")))
-        return _decode(meta, arrays)
+    arrays = _load(path)
+    if arrays is not None:
+        if "__meta__" in arrays:
+            return _decode(json.loads(str(arrays.pop("__meta__"))), arrays)
+        _set_aside(path, "no __meta__: not a stored result")
     result = compute()
     arrays: dict[str, np.ndarray] = {}
     meta = _encode(result, "r", arrays)

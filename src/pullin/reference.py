@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 from numba import njit, prange
-from scipy.integrate import solve_ivp
-from scipy.optimize import minimize_scalar
+from scipy.integrate import DOP853, solve_ivp
+from scipy.optimize import brentq, minimize_scalar
 
 from .fates import Fate, fate_code
 from .model import Params
@@ -58,6 +58,41 @@ def dop853_sections(
     return sol.y[:2].T
 
 
+# DOP853's dense output on a step is a polynomial of degree 7 in s = (t - t_old) / h: its
+# values at 8 Chebyshev nodes of [0, 1] give its power coefficients, and those its Bernstein
+# coefficients, whose range bounds the polynomial's on the step
+_NODES = 0.5 - 0.5 * np.cos((2 * np.arange(8) + 1) * np.pi / 16)
+_TO_POWER = np.linalg.inv(np.vander(_NODES, 8, increasing=True))
+_TO_BERNSTEIN = (
+    np.array(
+        [[math.comb(k, i) / math.comb(7, i) if i <= k else 0.0 for i in range(8)] for k in range(8)]
+    )
+    @ _TO_POWER
+)
+
+
+def _first_reach(coef: np.ndarray, level: float, sign: float) -> float | None:
+    """The first s in [0, 1] with sign (p(s) - level) >= 0 for the polynomial p (power
+    coefficients ``coef``), or None: p is monotone between its critical points, so the first
+    of those (with the ends) past the level brackets the crossing."""
+    P = np.polynomial.polynomial
+    crit = P.polyroots(P.polytrim(P.polyder(coef)))
+    inner = sorted(r.real for r in crit if abs(r.imag) < 1e-12 and 0.0 < r.real < 1.0)
+    points = [0.0, *inner, 1.0]
+    g = [sign * (P.polyval(s, coef) - level) for s in points]
+    for j, value in enumerate(g):
+        if value >= 0.0:
+            if j == 0:
+                return 0.0
+            return brentq(
+                lambda s: sign * (P.polyval(s, coef) - level),
+                points[j - 1],
+                points[j],
+                xtol=1e-15,
+            )
+    return None
+
+
 def dop853_fate(
     params: Params,
     x0: float,
@@ -69,33 +104,45 @@ def dop853_fate(
     rtol=1e-10,
     atol=1e-12,
 ):
-    """Fate of one trajectory by DOP853 with terminal events at the same thresholds as scan.
+    """Fate of one trajectory by DOP853 at the thresholds of scan: PULL_IN once x(t) >=
+    pull_in_x, ESCAPED once x(t) <= escape_x (-inf: never), BOUNDED if neither by periods T.
+
+    x(t) between the steps counts: a step whose end is past a threshold, or in which v changes
+    sign (a turning point of x; two in one step would take a step over half an oscillation,
+    which the error control refuses), is checked on its dense output, whose range on the step
+    is bounded by its Bernstein coefficients and found at its critical points. An excursion
+    past a threshold and back within one step is seen, so the fate does not depend on where
+    the steps fall (a terminal event needs a sign change at the steps' ends).
 
     Returns (fate, time of the event or periods T, number of right-hand-side calls)."""
-
-    def pull(t, y):
-        return y[0] - pull_in_x
-
-    def escape(t, y):
-        return y[0] - escape_x if math.isfinite(escape_x) else -1.0
-
-    pull.terminal = True
-    escape.terminal = True
-    escape.direction = -1
-    sol = solve_ivp(
-        rhs(params),
-        (0.0, periods * params.period),
-        [x0, v0],
-        method="DOP853",
-        rtol=rtol,
-        atol=atol,
-        events=[pull, escape],
-    )
-    if sol.t_events[0].size:
-        return Fate.PULL_IN, float(sol.t_events[0][0]), sol.nfev
-    if sol.t_events[1].size:
-        return Fate.ESCAPED, float(sol.t_events[1][0]), sol.nfev
-    return Fate.BOUNDED, float(sol.t[-1]), sol.nfev
+    t_end = periods * params.period
+    solver = DOP853(rhs(params), 0.0, np.array([x0, v0], dtype=float), t_end, rtol=rtol, atol=atol)
+    checks = [(Fate.PULL_IN, pull_in_x, 1.0), (Fate.ESCAPED, escape_x, -1.0)]
+    checks = [(fate, level, sign) for fate, level, sign in checks if math.isfinite(level)]
+    for fate, level, sign in checks:
+        if sign * (x0 - level) >= 0:
+            return fate, 0.0, solver.nfev
+    while solver.status == "running":
+        v_old = solver.y[1]
+        message = solver.step()
+        if solver.status == "failed":
+            raise RuntimeError(f"DOP853 failed at t = {solver.t}: {message}")
+        x, v = solver.y
+        if v_old * v > 0 and all(sign * (x - level) < 0 for _, level, sign in checks):
+            continue  # no turning point of x, and the step ends short of the thresholds
+        dense = solver.dense_output()
+        values = dense(dense.t_old + _NODES * (dense.t - dense.t_old))[0]
+        bern = _TO_BERNSTEIN @ values
+        hits = []
+        for fate, level, sign in checks:
+            if np.max(sign * (bern - level)) >= 0:
+                s = _first_reach(_TO_POWER @ values, level, sign)
+                if s is not None:
+                    hits.append((dense.t_old + s * (dense.t - dense.t_old), fate))
+        if hits:
+            t, fate = min(hits)
+            return fate, float(t), solver.nfev
+    return Fate.BOUNDED, float(solver.t), solver.nfev
 
 
 @njit(cache=True)

@@ -19,6 +19,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from ..integrate.ensemble import check_memory
+
 DIG_CAP = 17.0  # the digits of two averages that agree to the last bit
 
 # The horizons 2 M of the checkpoint ladder: steps of about sqrt(2) (CALIBRATION.md section 5 used
@@ -141,10 +143,24 @@ def check_horizons(horizons) -> np.ndarray:
     return h
 
 
+def weight_table_bytes(horizons) -> int:
+    """The bytes of ``weight_tables(horizons)``: H rows of max M weights and the H sums. It
+    grows with the longest horizon (the kernels read each weight from the table)."""
+    halves = np.asarray(horizons, dtype=np.int64) // 2
+    return 8 * halves.size * (int(halves.max()) + 1)
+
+
 def weight_tables(horizons: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The weights of every checkpoint, precomputed once: (H, max M) table w(k/M) (zero
-    padded) and the (H,) sums W_M (in index order, as ``_wb_halves`` sums them)."""
+    padded) and the (H,) sums W_M (in index order, as ``_wb_halves`` sums them). Refused up
+    front (a ValueError) if the table would not fit in memory."""
     halves = np.asarray(horizons) // 2
+    check_memory(
+        weight_table_bytes(horizons),
+        f"a horizon of {2 * int(halves.max())} periods",
+        f"the weight tables of {halves.size} checkpoints",
+        "use a shorter horizon",
+    )
     table = np.zeros((halves.size, int(halves.max())))
     sums = np.zeros(halves.size)
     for j, m in enumerate(halves):

@@ -24,7 +24,7 @@ from enum import IntEnum
 import numpy as np
 
 from ..fates import Fate, FateRule
-from ..integrate.ensemble import ScanResult, exits_and_amplitudes
+from ..integrate.ensemble import ScanResult, check_memory, exits_and_amplitudes
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params
@@ -34,7 +34,7 @@ from ._common import (
     require_conservative,
     work,
 )
-from .birkhoff import check_horizons, ladder, weight_tables
+from .birkhoff import check_horizons, ladder, weight_table_bytes, weight_tables
 from .kernels import birkhoff_kernel
 
 # The criteria, calibrated in CALIBRATION.md (sections 4-5) at section 4's
@@ -243,7 +243,8 @@ def classify(
     Raises
     ------
     ValueError
-        At c > 0 (no invariant circles: the labels do not apply), or for bad horizons.
+        At c > 0 (no invariant circles: the labels do not apply), for bad horizons, or up
+        front for a horizon whose weight tables and indicators would not fit in memory.
     """
     require_conservative(params, "classify")
     starts, periods = prepare(
@@ -252,8 +253,14 @@ def classify(
     hz = ladder(periods) if horizons is None else check_horizons(horizons)
     if hz[-1] > periods:
         raise ValueError(f"horizons = {hz.tolist()} exceed periods = {periods}")
-    wtab, wsum = weight_tables(hz)
     n, nh = starts.x.size, hz.size
+    check_memory(  # before any table: the weights, and per start and checkpoint the sums (4),
+        weight_table_bytes(hz) + 8.0 * n * (10 * nh + 5),  # indicators (5) and labels
+        f"periods = {periods}",
+        f"the weight tables and per-start indicators of {nh} checkpoints ({n} starts)",
+        "use a shorter horizon or fewer starts",
+    )
+    wtab, wsum = weight_tables(hz)
     tan = np.zeros((n, 5))
     tan[:, 0], tan[:, 1] = np.array(DEVIATION) / np.hypot(*DEVIATION)
     acc = np.zeros((n, nh, 4))

@@ -59,7 +59,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fates import Fate
-from ..integrate.ensemble import ScanResult, exits_and_amplitudes, scan
+from ..integrate.ensemble import ScanResult, check_memory, exits_and_amplitudes, scan
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params
@@ -69,7 +69,7 @@ from ._common import (
     require_conservative,
     work,
 )
-from .birkhoff import check_horizons, weight_tables
+from .birkhoff import check_horizons, weight_table_bytes, weight_tables
 from .kernels import birkhoff_kernel
 
 STOP_DIGITS = 5.5  # 5 changed a fate at 5000 periods on 100 x 100 (CALIBRATION.md M5), 5.5 none
@@ -170,7 +170,8 @@ def scan_until_regular(
     x0, v0 : array_like
         Initial conditions, broadcast to one shape.
     periods : int
-        The horizon.
+        The horizon. The checkpoints' weight tables grow with it: a horizon whose tables and
+        per-start sums would not fit in memory is refused up front (a ValueError).
     horizons : list of int, optional
         The checkpoints a start may stop at (default ``stop_ladder(periods)``).
     steps_per_period, scheme, pull_in_x, escape_x, progress, center, chunk
@@ -192,8 +193,14 @@ def scan_until_regular(
     hz = stop_ladder(periods) if horizons is None else check_horizons(horizons)
     if hz.size == 0:
         hz = np.array([periods + 2], dtype=np.int64)  # no stop possible: a checkpoint past the end
-    wtab, wsum = weight_tables(hz)
     n, nh = starts.x.size, hz.size
+    check_memory(  # before any table: the weights, and per start and checkpoint two sums of 4
+        weight_table_bytes(hz) + 8.0 * n * (8 * nh + 7),
+        f"periods = {periods}" if horizons is None else f"horizons up to {int(hz.max())}",
+        f"the weight tables and per-start sums of {nh} checkpoints ({n} starts)",
+        "use a shorter horizon or fewer starts",
+    )
+    wtab, wsum = weight_tables(hz)
     acc = np.zeros((n, nh, 4))
     qmax = np.zeros((n, nh, 4))
     history = np.zeros(n, dtype=np.int64)

@@ -5,6 +5,7 @@ ends captured trajectories through it)."""
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -24,6 +25,7 @@ CALL_SECONDS = 0.25
 FIRST_CHUNK_STEPS = 5e6  # trajectory-steps of the first kernel call (then CALL_SECONDS)
 FIRST_HOOK_CODE = 3  # fate codes a hook may set to end trajectories (below: Fate)
 BACKENDS = ("cpu", "cuda")
+MEMORY_FALLBACK = 16 * 2**30  # bytes: the memory limit where the machine's cannot be read
 
 
 @dataclass(frozen=True)
@@ -92,6 +94,26 @@ class EnsembleState:
 
 
 ChunkHook = Callable[[EnsembleState], None]
+
+
+def memory_limit() -> int:
+    """The most bytes one call's arrays may take: the machine's physical memory
+    (MEMORY_FALLBACK where it cannot be read)."""
+    try:
+        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, ValueError, OSError):
+        return MEMORY_FALLBACK
+
+
+def check_memory(nbytes: float, cause: str, what: str, remedy: str) -> None:
+    """A one-line ValueError, before anything is allocated, when ``what`` would take
+    ``nbytes`` (sized by ``cause``, e.g. 'periods = 1000000000') over ``memory_limit()``."""
+    limit = memory_limit()
+    if nbytes > limit:
+        raise ValueError(
+            f"{cause} needs {nbytes / 2**30:.1f} GiB for {what}, over the limit of "
+            f"{limit / 2**30:.1f} GiB (this machine's memory): {remedy}"
+        )
 
 
 def exits_and_amplitudes(fate, when, amp, steps: int) -> tuple[np.ndarray, np.ndarray]:
@@ -178,7 +200,8 @@ def run_ensemble(
     steps_per_period, scheme, pull_in_x, escape_x, progress
         As for ``scan``.
     record : bool
-        Return every section state.
+        Return every section state (refused up front, a ValueError, if they would not fit in
+        ``memory_limit()``).
     chunk : int or callable, optional
         Periods per kernel call, or a schedule ``chunk(done) -> periods`` (default: timed).
     hook : ChunkHook, optional
@@ -201,6 +224,13 @@ def run_ensemble(
     N = tab.steps
     rule = fate_rule(params, pull_in_x, escape_x)
     x0, v0 = initial_conditions(x0, v0)
+    if record:  # the one array sized by the horizon
+        check_memory(
+            16.0 * x0.size * (periods + 1),
+            f"periods = {periods}",
+            f"the section states of {x0.size} starts (record=True)",
+            "give fewer periods or starts",
+        )
     shape = x0.shape
     x = x0.ravel().copy()
     v = v0.ravel().copy()

@@ -368,14 +368,22 @@ class FoldCurve:
         return np.array([fd.value for fd in self.folds])
 
 
-def fold_curve(
-    fold: Fold, stop: float, *, step: float = 0.005, min_step: float = 1e-5
-) -> FoldCurve:
+def fold_curve(fold: Fold, stop: float, *, step: float = 0.005, refinements: int = 3) -> FoldCurve:
     """Follow a fold of nT orbits in c (``fold.parameter == 'c'``) through omega from
-    fold.params.omega to ``stop``: Newton on the augmented system at each omega from the
-    previous fold, at the fold's own steps per period and scheme, the omega step halved on
-    failure (down to ``min_step``) and regrown after success. Returns the omegas reached and
-    their folds; it ends where the fold cannot be continued (the family dies, or c* reaches 0).
+    omega_0 = fold.params.omega to ``stop``: Newton on the augmented system (``locate_fold``, at
+    the fold's own steps per period and scheme) at each omega from the previous fold.
+
+    The omegas do not depend on the last bits of the arithmetic: they lie on fixed lattices
+    omega_0 +- j h_m, h_m = step / 2^m, computed from the integer j (halving is exact, so the
+    lattices nest bit for bit), and the last one may be ``stop`` itself. The curve starts on
+    the coarse lattice (m = 0); where the next point fails it moves to the next finer lattice
+    for good (no regrowth), up to m = ``refinements``. It ends at ``stop``, at the first point
+    of the finest lattice that fails (the family dies), or where c* <= 0; with the defaults
+    the end is resolved to step / 8. Finer lattices reach closer to the end, where
+    ``locate_fold`` is ill-conditioned and whether a point converges depends on the last bits
+    (measured on the 4T fold at omega = 1.21, N = 128, step 0.18/37: with 3 refinements the
+    rows are the same for starts moved by 1e-12 to 1e-8; with 4 or 5 a start moved by 1e-10
+    reaches other tail points, with 5 a fold of another branch).
 
     Parameters
     ----------
@@ -383,8 +391,10 @@ def fold_curve(
         A fold in c.
     stop : float
         The omega to head for.
-    step, min_step : float
-        The largest and the smallest omega step.
+    step : float
+        The coarse omega step.
+    refinements : int
+        The number of halvings of the step near the end.
 
     Returns
     -------
@@ -393,11 +403,18 @@ def fold_curve(
     """
     if fold.parameter != "c":
         raise ValueError(f"fold.parameter = {fold.parameter!r}: fold_curve follows folds in c")
-    direction = 1.0 if stop > fold.params.omega else -1.0
-    omegas, folds = [fold.params.omega], [fold]
-    h = step
-    while (stop - omegas[-1]) * direction > 1e-12 and h >= min_step:
-        omega = omegas[-1] + direction * min(h, abs(stop - omegas[-1]))
+    if not step > 0:
+        raise ValueError(f"step = {step} must be positive")
+    refinements = check_int("refinements", refinements, 0)
+    omega0 = float(fold.params.omega)
+    direction = 1.0 if stop > omega0 else -1.0
+    span = abs(stop - omega0)
+    omegas, folds = [omega0], [fold]
+    j, m = 0, 0  # at omega0 + direction * j * step / 2^m
+    while span > 1e-12:
+        distance = (j + 1) * step / 2**m
+        last = distance >= span - 1e-9 * step
+        omega = float(stop) if last else omega0 + direction * distance
         try:
             nxt = locate_fold(
                 folds[-1].params.replace(omega=omega),
@@ -409,13 +426,17 @@ def fold_curve(
                 scheme=fold.scheme,
             )
         except OrbitNotFound:
-            h *= 0.5
+            if m == refinements:
+                break
+            j, m = 2 * j, m + 1
             continue
         if nxt.value <= 0:
             break
         omegas.append(omega)
         folds.append(nxt)
-        h = min(2 * h, step)
+        if last:
+            break
+        j += 1
     return FoldCurve(np.array(omegas), tuple(folds))
 
 

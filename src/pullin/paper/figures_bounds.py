@@ -14,7 +14,7 @@ from ..fates import Fate
 from ..plotting import CURVE_COLORS, FATE_COLORS, STABILITY_COLORS
 
 if TYPE_CHECKING:
-    from ..graphene import AAlphaCheck, LemmaCheck, OperationalDiagram, SKNW19Check
+    from ..graphene import LemmaCheck, OperationalDiagram, SKNW19Check
     from ..theorems import FreePeriodCheck, PullInLemmaCheck, Theorem21Check
 
 VERDICT_COLORS = {"EXISTS": "#c6e5c0", "NONE": "#f4c1b0", "INCONCLUSIVE": "#e6e6e6"}
@@ -134,25 +134,26 @@ def pull_in_lemma(check: PullInLemmaCheck) -> plt.Figure:
     return fig
 
 
-def a_alpha_figure(check: AAlphaCheck) -> plt.Figure:
+def a_alpha_figure(table: dict) -> plt.Figure:
     """A_alpha in closed form and by maximisation, and the relative differences of ours and of
-    the printed eq. (3.3) to the maximisation."""
+    the printed eq. (3.3) to the maximisation, from the columns of a_alpha.csv as written (the
+    differences as their upper bounds)."""
     fig, (ax, axr) = plt.subplots(1, 2, figsize=(8, 3.2))
-    al = check.alpha
-    ax.semilogx(al[1:], check.closed_form[1:], "-", label="closed form (eq. 3.3)")
-    ax.semilogx(al[1:], check.maximisation[1:], ".", ms=4, label="numerical maximisation")
+    al = table["alpha"][1:]
+    ax.semilogx(al, table["A_alpha_closed_form"][1:], "-", label="closed form (eq. 3.3)")
+    ax.semilogx(al, table["A_alpha_maximisation"][1:], ".", ms=4, label="numerical maximisation")
     ax.axhline(4 / 27, color="k", ls=":", lw=0.8)
     ax.text(2e-4, 4 / 27 + 0.003, "4/27 (linear spring)", fontsize=7)
     ax.set_xlabel(r"$\alpha$")
     ax.set_ylabel(r"$A_\alpha$")
     ax.legend()
-    axr.loglog(
-        al[1:], np.maximum(check.relative_difference[1:], 1e-17), ".-", label="ours vs maximisation"
-    )
-    printed_rel = np.abs(check.printed[1:] / check.maximisation[1:] - 1)
-    axr.loglog(al[1:], np.maximum(printed_rel, 1e-17), "x", ms=4, label="printed eq. 3.3")
+    for key, style, label in (
+        ("relative_difference", ".-", "ours vs maximisation"),
+        ("printed_relative_difference", "x", "printed eq. 3.3"),
+    ):
+        axr.loglog(al, np.maximum(table[key][1:], 1e-17), style, ms=4, label=label)
     axr.set_xlabel(r"$\alpha$")
-    axr.set_ylabel("relative difference")
+    axr.set_ylabel("relative difference (upper bound)")
     axr.legend()
     fig.tight_layout()
     return fig

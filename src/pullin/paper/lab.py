@@ -23,7 +23,8 @@ import socket
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[3]
+from .stamps import CheckoutError, find_root
+
 KERNEL_NAME = "Python (pullin)"
 OVERRIDES = {
     "@jupyterlab/apputils-extension:notification": {"fetchNews": "false", "checkForUpdates": False}
@@ -46,12 +47,12 @@ def write_settings() -> Path:
     return path
 
 
-def paper_parameters(notebook: str, profile: str = "paper", root: Path = ROOT) -> dict:
-    """The parameters of ``notebook`` ("04_amplitudes") under ``profile``, as its YAML file
-    gives them."""
+def paper_parameters(notebook: str, profile: str = "paper", root: Path | None = None) -> dict:
+    """The parameters of ``notebook`` ("04_amplitudes") under ``profile``, as the YAML file of
+    the checkout (``find_root``: a kernel runs in its notebooks/) gives them."""
     from .notebook import load_yaml
 
-    return load_yaml(root / "params" / profile / f"{notebook}.yaml")
+    return load_yaml(find_root(root) / "params" / profile / f"{notebook}.yaml")
 
 
 def _grid(p: dict):
@@ -174,9 +175,11 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-def command(port: int, token: str, notebook_dir: Path = ROOT / "notebooks") -> list[str]:
+def command(port: int, token: str, notebook_dir: Path | None = None) -> list[str]:
     """The JupyterLab command line ``make lab`` runs: on 127.0.0.1:``port`` with ``token``,
-    serving ``notebook_dir``; ``--allow-root`` as root; no browser opened without a display."""
+    serving ``notebook_dir`` (the checkout's notebooks/); ``--allow-root`` as root; no browser
+    opened without a display."""
+    notebook_dir = notebook_dir or find_root() / "notebooks"
     argv = [
         sys.executable,
         "-m",
@@ -220,7 +223,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"JupyterLab settings: {write_settings()}")
         return 0
     if argv == ["start"]:
-        return start()
+        try:
+            return start()
+        except CheckoutError as err:
+            print(f"lab: {err}", file=sys.stderr)
+            return 2
     print("usage: python -m pullin.paper.lab settings|start", file=sys.stderr)
     return 2
 

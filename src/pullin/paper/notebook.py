@@ -24,6 +24,8 @@ import numpy as np
 import yaml
 
 from ..plotting import save_figure
+from . import tables
+from .tables import Column
 
 # set by the pipeline, never by a params file; the rest come from params/<profile>/<nb>.yaml
 PIPELINE_KEYS = ("params_file", "figure_dir", "interactive")
@@ -213,7 +215,8 @@ class Outputs:
     """The figures and tables a notebook declares and writes into ``figure_dir``.
 
     ``figure(fig, name)`` writes name.png and name.pdf; ``table(name, columns)`` writes
-    name.csv. Both go to a staging folder ``figure_dir/.<notebook>.staging``; ``finish()``
+    name.csv with the digits of ``pullin.paper.tables``. Both go to a staging folder
+    ``figure_dir/.<notebook>.staging``; ``finish()``
     checks that everything declared was written, moves the files into ``figure_dir`` and
     writes ``<notebook>.manifest.json`` (files and their sha256). A notebook that fails before
     ``finish()`` changes nothing in ``figure_dir``.
@@ -242,20 +245,29 @@ class Outputs:
         save_figure(fig, self.staging / name)
         return fig
 
-    def table(self, name: str, columns: Mapping[str, typing.Sequence], fmt: str = ".10g") -> str:
-        """Write the columns (equal lengths; numbers formatted with ``fmt``, text as is, nan
-        as an empty field) to name.csv and return the CSV text."""
+    def table(
+        self,
+        name: str,
+        columns: Mapping[str, typing.Sequence],
+        schema: Mapping[str, Column] | None = None,
+    ) -> dict[str, np.ndarray | list[str]]:
+        """Write the columns (equal lengths) to name.csv, each number with the digits its
+        column's accuracy supports (``pullin.paper.tables.SCHEMA[name]``, or ``schema``; a
+        column the schema does not state is refused), text as is, nan as an empty field.
+        Returns the columns as written (``read_table``): draw the figures from them, so that
+        a figure is as reproducible as its table."""
         self._claim(f"{name}.csv")
         lengths = {len(v) for v in columns.values()}
         if len(lengths) != 1:
             raise ValueError(f"{name}.csv: columns of unequal lengths {sorted(lengths)}")
+        specs = [schema[key] if schema is not None else tables.column(name, key) for key in columns]
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
         writer.writerow(columns)
         for row in zip(*columns.values(), strict=True):
-            writer.writerow(_cell(v, fmt) for v in row)
+            writer.writerow(_cell(v, spec) for v, spec in zip(row, specs, strict=True))
         _write_atomic(self.staging / f"{name}.csv", buffer.getvalue())
-        return buffer.getvalue()
+        return parse_table(buffer.getvalue())
 
     def finish(self) -> dict:
         missing = sorted(self.declared - set(self.written))
@@ -275,13 +287,11 @@ class Outputs:
         return manifest
 
 
-def _cell(v, fmt: str) -> str:
+def _cell(v, spec: Column) -> str:
     if v is None:
         return ""
     if isinstance(v, (float, np.floating, int, np.integer)) and not isinstance(v, bool):
-        return (
-            "" if isinstance(v, (float, np.floating)) and math.isnan(v) else format(float(v), fmt)
-        )
+        return spec.format(float(v))
     return str(v)
 
 
@@ -294,8 +304,12 @@ def _write_atomic(path: Path, text: str) -> None:
 def read_table(path: str | os.PathLike) -> dict[str, np.ndarray | list[str]]:
     """A CSV written by ``Outputs.table``: numeric columns as float arrays (empty fields as
     nan), others as lists."""
-    with open(path, newline="") as handle:
-        rows = list(csv.reader(handle))
+    return parse_table(Path(path).read_text())
+
+
+def parse_table(text: str) -> dict[str, np.ndarray | list[str]]:
+    """The columns of a CSV text written by ``Outputs.table`` (as ``read_table``)."""
+    rows = list(csv.reader(io.StringIO(text)))
     header, body = rows[0], rows[1:]
     columns = {}
     for i, name in enumerate(header):

@@ -3,24 +3,33 @@
     python -m pullin.paper.pipeline notebooks/01_theorems.py --profile quick
 
 reads params/<profile>/<notebook>.yaml, runs the notebook (cwd notebooks/) into
-build/executed/<profile>/<notebook>.ipynb and its figures into figures/ (profile ``paper``) or
-build/figures/<profile>/. The executed notebook appears only once the run succeeded (a failed
-run is kept as <notebook>.failed.ipynb), so ``make figures`` resumes where it stopped. Every
-cell's wall time (papermill records it) is printed as a table after the run, slowest first.
+build/executed/<profile>/<notebook>.ipynb and its figures into figures/ (profile ``paper``),
+figures/quick/ (``quick``) or build/figures/<profile>/. The executed notebook appears only
+once the run succeeded (a failed run is kept as <notebook>.failed.ipynb), so ``make figures``
+resumes where it stopped. Every cell's wall time (papermill records it) is printed as a table
+after the run, slowest first.
 
-    python -m pullin.paper.pipeline --reproduce DIR [--profile paper]
+    python -m pullin.paper.pipeline --reproduce DIR [--profile paper] [--emulate]
 
-reruns every notebook of the profile from scratch (a fresh cache) into DIR and compares each
-file with the committed figures/ by sha256, printing those that differ (``make reproduce``).
+reruns every notebook of the profile from scratch (a fresh cache; with ``--emulate`` as
+another CPU would, ``other_target``) into DIR and judges each file against the committed one
+(``pullin.paper.referee``: identical, within tolerance or different; ``make reproduce``).
+
+The checkout is the one the command runs in (``--root``, else $PULLIN_ROOT, else the current
+directory or the nearest one above it with notebooks/ and params/), never the one the package
+was installed from; elsewhere the commands refuse (the library works anywhere). A run holds
+``build/.figures-<profile>.lock`` of its checkout while it executes a notebook, so two
+``make figures`` in one clone take turns instead of sharing a staging folder.
 """
 
 from __future__ import annotations
 
 import argparse
-import hashlib
+import fcntl
 import json
 import os
 import sys
+import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -31,37 +40,70 @@ from .._extras import require
 jupytext, papermill = require("paper", "jupytext", "papermill")
 
 from .notebook import PIPELINE_KEYS, ParameterError, load_yaml  # noqa: E402
+from .stamps import CheckoutError, find_root  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[3]
 KERNEL = "pullin"  # installed into .venv by `make env`
+COMMITTED = {"paper": "figures", "quick": "figures/quick"}  # the profiles whose outputs git holds
+WAITING = "another make figures is running in this folder; waiting"
 
 
-def profiles(root: Path = ROOT) -> tuple[str, ...]:
+def __getattr__(name: str) -> Path:
+    """``ROOT``: the checkout of the current command (``find_root``), looked up when asked."""
+    if name == "ROOT":
+        return find_root()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def profiles(root: Path | None = None) -> tuple[str, ...]:
     """The profiles: the folders of params/."""
-    return tuple(sorted(p.name for p in (root / "params").iterdir() if p.is_dir()))
+    params = find_root(root) / "params"
+    return tuple(sorted(p.name for p in params.iterdir() if p.is_dir()))
 
 
-def notebooks(root: Path = ROOT) -> list[Path]:
+def notebooks(root: Path | None = None) -> list[Path]:
     """notebooks/NN_<section>.py, in order."""
-    return sorted((root / "notebooks").glob("[0-9][0-9]_*.py"))
+    return sorted((find_root(root) / "notebooks").glob("[0-9][0-9]_*.py"))
 
 
-def figure_dir(profile: str, root: Path = ROOT) -> Path:
-    """Where a profile's figures and tables go: the committed figures/ for the paper."""
-    return root / "figures" if profile == "paper" else root / "build" / "figures" / profile
+def figure_dir(profile: str, root: Path | None = None) -> Path:
+    """Where a profile's figures and tables go: the committed figures/ for the paper, the
+    committed figures/quick/ for the quick profile (what ``make reproduce PROFILE=quick
+    EMULATE=1`` judges another CPU against), build/figures/<profile>/ for the others."""
+    root = find_root(root)
+    if profile in COMMITTED:
+        return root / COMMITTED[profile]
+    return root / "build" / "figures" / profile
 
 
-def _parameters(notebook: Path, profile: str, params_file, figures) -> dict:
+@contextmanager
+def figures_lock(profile: str, root: Path | None = None) -> Iterator[Path]:
+    """Hold ``build/.figures-<profile>.lock`` of the checkout (fcntl.flock, released when the
+    process ends however it ends), printing ``WAITING`` once when another run holds it."""
+    path = find_root(root) / "build" / f".figures-{profile}.lock"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            print(WAITING, file=sys.stderr, flush=True)
+            fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield path
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def _parameters(notebook: Path, profile: str, params_file, figures, root: Path) -> dict:
     """The profile's parameters for ``notebook``, with the file they came from, the figure
     directory and ``interactive = False`` (the pipeline's keys of every notebook)."""
-    if profile not in profiles():
-        raise ValueError(f"profile = {profile!r} is unknown: choose one of {profiles()}")
+    if profile not in profiles(root):
+        raise ValueError(f"profile = {profile!r} is unknown: choose one of {profiles(root)}")
     name = notebook.stem
-    params_file = Path(params_file or ROOT / "params" / profile / f"{name}.yaml").resolve()
+    params_file = Path(params_file or root / "params" / profile / f"{name}.yaml").resolve()
     if not params_file.is_file():
         raise FileNotFoundError(f"{params_file}: no parameter file for {name} ({profile})")
     loaded = load_yaml(params_file)
-    figures = Path(figures or figure_dir(profile)).resolve()
+    figures = Path(figures or figure_dir(profile, root)).resolve()
     return {
         **loaded,
         "params_file": str(params_file),
@@ -87,33 +129,73 @@ def execute(
     figures: str | os.PathLike | None = None,
     executed: str | os.PathLike | None = None,
     params_file: str | os.PathLike | None = None,
+    root: str | os.PathLike | None = None,
 ) -> Path:
-    """Run one notebook under ``profile``; returns the executed .ipynb. Raises
+    """Run one notebook under ``profile`` in the checkout ``root`` (``find_root``), holding
+    its ``figures_lock``; returns the executed .ipynb. Raises
     papermill.PapermillExecutionError (with the failing cell's error) when a cell fails."""
+    root = find_root(root)
     notebook = Path(notebook).resolve()
-    parameters = _parameters(notebook, profile, params_file, figures)
+    parameters = _parameters(notebook, profile, params_file, figures, root)
     name = notebook.stem
-    executed = Path(executed or ROOT / "build" / "executed" / profile).resolve()
+    executed = Path(executed or root / "build" / "executed" / profile).resolve()
     executed.mkdir(parents=True, exist_ok=True)
     target = executed / f"{name}.ipynb"
     partial = executed / f".{name}.running.ipynb"
-    try:
-        with _as_ipynb(notebook, executed / f".{name}.input.ipynb") as source:
-            papermill.execute_notebook(
-                source,
-                str(partial),
-                parameters=parameters,
-                kernel_name=KERNEL,
-                cwd=str(notebook.parent),
-                progress_bar=False,
-            )
-    except BaseException:
-        if partial.exists():
-            os.replace(partial, executed / f"{name}.failed.ipynb")
-        raise
-    os.replace(partial, target)
-    (executed / f"{name}.failed.ipynb").unlink(missing_ok=True)
+    # the kernel caches in the checkout's build/cache unless $PULLIN_CACHE_DIR says otherwise
+    cache = os.environ.get("PULLIN_CACHE_DIR") or str(root / "build" / "cache")
+    with figures_lock(profile, root), _environment(PULLIN_CACHE_DIR=cache):
+        try:
+            with (
+                _as_ipynb(notebook, executed / f".{name}.input.ipynb") as source,
+                _ipc_kernel() as config,
+            ):
+                papermill.execute_notebook(
+                    source,
+                    str(partial),
+                    parameters=parameters,
+                    kernel_name=KERNEL,
+                    cwd=str(notebook.parent),
+                    progress_bar=False,
+                    config=config,
+                )
+        except BaseException:
+            if partial.exists():
+                os.replace(partial, executed / f"{name}.failed.ipynb")
+            raise
+        os.replace(partial, target)
+        (executed / f"{name}.failed.ipynb").unlink(missing_ok=True)
     return target
+
+
+@contextmanager
+def _environment(**values: str) -> Iterator[None]:
+    """os.environ with ``values`` set (the kernel started inside inherits them), restored
+    after."""
+    before = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for k, v in before.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+@contextmanager
+def _ipc_kernel() -> Iterator[object]:
+    """The kernel manager's config for a kernel on IPC transport: its sockets are files in a
+    private temporary folder (mode 0700, removed after) instead of TCP ports on localhost, so
+    the kernel has no reason to warn that it runs "over TCP without encryption". IPC, not a
+    silenced warning: it runs every notebook here, as root too. An absolute ``ip`` in a fresh
+    folder: jupyter_client's default ("kernel-ipc" in the current directory) would put the
+    sockets in notebooks/ and let two runs pick the same names."""
+    from traitlets.config import Config
+
+    with tempfile.TemporaryDirectory(prefix="pullin-kernel-") as folder:
+        yield Config({"KernelManager": {"transport": "ipc", "ip": str(Path(folder) / "kernel")}})
 
 
 def cell_times(executed: str | os.PathLike) -> list[tuple[int, float, str]]:
@@ -152,7 +234,7 @@ def prepare(
     ``overrides`` (``interactive=True``, say) injected, not run: a notebook to open in
     JupyterLab on the project's kernel. The parameters it was given go to ``target`` .yaml."""
     notebook, target = Path(notebook).resolve(), Path(target).resolve()
-    parameters = _parameters(notebook, profile, None, figures)
+    parameters = _parameters(notebook, profile, None, figures, find_root())
     loaded = {k: v for k, v in parameters.items() if k not in PIPELINE_KEYS}
     unknown = set(overrides) - set(loaded) - {"interactive"}
     if unknown:
@@ -214,32 +296,50 @@ def _normalise(path: Path) -> None:
     nbformat.write(nb, path)
 
 
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+def other_target() -> dict[str, str]:
+    """The environment of another machine of this one's kind, for ``reproduce(emulate=True)``:
+    numba compiled for another CPU (``haswell``, AVX2 and FMA, where the host has AVX-512;
+    else ``generic``, no AVX or FMA at all) with its own cache, numpy's SIMD dispatch narrowed
+    (``NPY_DISABLE_CPU_FEATURES``: the AVX-512 groups on an AVX-512 host, else every
+    dispatched group this CPU has) and glibc's libm without its FMA variants of exp, log, pow,
+    sin and cos (``GLIBC_TUNABLES``), which move their results by an ulp as another CPU's
+    maths does (on the AVX2 machine the first two leave every number bit-identical; the third
+    moves the last bits)."""
+    import llvmlite.binding as llvm
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    avx512 = bool(llvm.get_host_cpu_features().get("avx512f"))
+    # an AVX-512 host plays an AVX2 machine (numpy at X86_V3), an AVX2 host one without AVX
+    keep = ("X86_V3",) if avx512 else ()
+    disabled = [f for f in __cpu_dispatch__ if __cpu_features__.get(f) and f not in keep]
+    return {
+        "NUMBA_CPU_NAME": "haswell" if avx512 else "generic",
+        "NPY_DISABLE_CPU_FEATURES": " ".join(disabled),
+        "GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA",
+    }
 
 
-def reproduce(directory: str | os.PathLike, profile: str = "paper") -> list[str]:
+def reproduce(
+    directory: str | os.PathLike, profile: str = "paper", *, emulate: bool = False
+) -> list:
     """Rerun every notebook of ``profile`` from scratch into ``directory`` (figures, executed
-    notebooks and a fresh cache there) and compare every file with the committed
-    ``figure_dir(profile)``. Returns the files that differ or exist on one side only."""
+    notebooks, a fresh cache and, with ``emulate``, another machine's instruction set:
+    ``other_target``) and judge every file against the committed ``figure_dir(profile)``
+    (``pullin.paper.referee``: identical, within tolerance or different)."""
+    from .referee import judge
+
     directory = Path(directory).resolve()
     figures, executed = directory / "figures", directory / "executed"
     os.environ["PULLIN_CACHE_DIR"] = str(directory / "cache")
+    if emulate:
+        emulated = other_target()
+        os.environ.update(emulated, NUMBA_CACHE_DIR=str(directory / "numba_cache"))
+        print(f"[reproduce {profile}] emulating another CPU: {emulated}", flush=True)
     for nb in notebooks():
         print(f"[reproduce {profile}] {nb.name}", flush=True)
         out = execute(nb, profile, figures=figures, executed=executed)
         print(timing_table(out), flush=True)
-    committed = figure_dir(profile)
-    ours = {p.name for p in figures.iterdir() if p.is_file() and not p.name.startswith(".")}
-    theirs = {p.name for p in committed.iterdir() if p.is_file() and not p.name.startswith(".")}
-    differ = sorted(
-        name
-        for name in ours | theirs
-        if name not in ours
-        or name not in theirs
-        or _digest(figures / name) != _digest(committed / name)
-    )
-    return differ
+    return judge(figures, figure_dir(profile))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -247,16 +347,29 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("notebooks", nargs="*", help="notebooks/NN_<section>.py files")
     parser.add_argument("--profile", default="paper")
     parser.add_argument("--reproduce", metavar="DIR", help="rerun the profile into DIR, compare")
+    parser.add_argument(
+        "--emulate", action="store_true", help="with --reproduce: as another CPU would"
+    )
+    parser.add_argument("--root", help="the checkout (default: $PULLIN_ROOT, the current one)")
     args = parser.parse_args(argv)
+    try:
+        root = find_root(args.root)
+    except CheckoutError as err:
+        print(f"pipeline: {err}", file=sys.stderr)
+        return 2
+    if args.root:  # the checkout of everything below, the kernels included
+        os.environ["PULLIN_ROOT"] = str(root)
     if args.profile not in profiles():
         print(f"profile = {args.profile!r} is unknown: choose one of {profiles()}", file=sys.stderr)
         return 2
     if args.reproduce:
-        differ = reproduce(args.reproduce, args.profile)
-        for name in differ:
-            print(f"differs: {name}")
-        print(f"{len(differ)} file(s) differ from {figure_dir(args.profile)}")
-        return 1 if differ else 0
+        from .referee import failed, summary
+
+        verdicts = reproduce(args.reproduce, args.profile, emulate=args.emulate)
+        for verdict in verdicts:
+            print(verdict.line())
+        print(f"against {figure_dir(args.profile)}: {summary(verdicts)}")
+        return 1 if failed(verdicts) else 0
     for nb in args.notebooks:
         print(f"[{args.profile}] {nb}", flush=True)
         try:

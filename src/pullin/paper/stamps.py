@@ -9,24 +9,59 @@ cells import (the transitive closure, ``pullin._deps``; the explorer cell, tagge
 the Makefile runs it with the system python3 while it reads its rules, before any environment
 exists, so ``make -n figures`` shows the truth.
 
-    python3 src/pullin/paper/stamps.py --profile paper
+    python3 src/pullin/paper/stamps.py --profile paper [--root DIR]
+
+The checkout is where the command runs (``find_root``), never where the package is installed:
+the pipeline, the report and the lab take it from here too.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
+import os
 import re
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve()
-ROOT = HERE.parents[3]
 _spec = importlib.util.spec_from_file_location("pullin_deps", HERE.parents[1] / "_deps.py")
 _deps = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(_deps)
 
 _CELL = re.compile(r"^# %%(.*)$")
+ROOT_VARIABLE = "PULLIN_ROOT"
+
+
+class CheckoutError(FileNotFoundError):
+    """A command that needs the project's checkout runs outside one."""
+
+
+def is_checkout(path: Path) -> bool:
+    """Whether ``path`` holds the project's notebooks/ and params/."""
+    return (path / "notebooks").is_dir() and (path / "params").is_dir()
+
+
+def find_root(root: str | os.PathLike | None = None) -> Path:
+    """The checkout commands work in: ``root``, else $PULLIN_ROOT, else the current directory
+    or the nearest folder above it (a kernel runs in notebooks/) that holds notebooks/ and
+    params/. Raises CheckoutError when there is none."""
+    given = root or os.environ.get(ROOT_VARIABLE)
+    if given:
+        path = Path(given).resolve()
+        if is_checkout(path):
+            return path
+        where = f"{path} (--root or ${ROOT_VARIABLE})"
+    else:
+        here = Path.cwd().resolve()
+        for path in (here, *here.parents):
+            if is_checkout(path):
+                return path
+        where = f"{here} (the current directory)"
+    raise CheckoutError(
+        f"{where} is not a pullin checkout (it needs notebooks/ and params/): run this in "
+        f"the clone, or pass --root DIR or set {ROOT_VARIABLE}"
+    )
 
 
 def batch_source(notebook: Path) -> str:
@@ -41,16 +76,18 @@ def batch_source(notebook: Path) -> str:
     return "\n".join(out)
 
 
-def dependencies(notebook: Path, profile: str, root: Path = ROOT) -> list[Path]:
+def dependencies(notebook: Path, profile: str, root: Path | None = None) -> list[Path]:
     """The files a notebook's batch run under ``profile`` depends on, besides its batch
     source (which ``update`` hashes itself)."""
+    root = find_root(root)
     modules = _deps.closure([], source=batch_source(notebook))
     extra = [root / "params" / profile / f"{notebook.stem}.yaml", root / "environment.lock"]
     return [*modules, *(p for p in extra if p.is_file())]
 
 
-def update(profile: str, root: Path = ROOT) -> list[Path]:
+def update(profile: str, root: Path | None = None) -> list[Path]:
     """Rewrite the stamps of ``profile`` whose digest changed; returns those rewritten."""
+    root = find_root(root)
     folder = root / "build" / "stamps" / profile
     folder.mkdir(parents=True, exist_ok=True)
     changed = []
@@ -68,14 +105,28 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description="update the notebooks' content stamps")
     parser.add_argument("--profile", default="paper")
     parser.add_argument("--list", action="store_true", help="print each notebook's dependencies")
+    parser.add_argument("--root", help="the checkout (default: $PULLIN_ROOT, the current one)")
     args = parser.parse_args(argv)
+    try:
+        root = find_root(args.root)
+    except CheckoutError as err:
+        print(f"stamps: {err}", file=sys.stderr)
+        return 2
     if args.list:
-        for notebook in sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.py")):
-            files = [notebook, *dependencies(notebook, args.profile)]
-            print(notebook.stem + ": " + " ".join(str(p.relative_to(ROOT)) for p in files))
+        for notebook in sorted((root / "notebooks").glob("[0-9][0-9]_*.py")):
+            files = [notebook, *dependencies(notebook, args.profile, root)]
+            print(notebook.stem + ": " + " ".join(_shown(p, root) for p in files))
         return 0
-    update(args.profile)
+    update(args.profile, root)
     return 0
+
+
+def _shown(path: Path, root: Path) -> str:
+    """``path`` relative to the checkout when it is inside it."""
+    try:
+        return str(path.relative_to(root))
+    except ValueError:
+        return str(path)
 
 
 if __name__ == "__main__":

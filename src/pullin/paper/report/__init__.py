@@ -40,7 +40,7 @@ import nbformat
 from jinja2 import DictLoader
 from nbconvert import HTMLExporter
 
-from ..pipeline import ROOT, notebooks
+from ..pipeline import find_root, notebooks
 from .pages import _figure_folder, _relative, commit, notebook_title, prepare_notebook, run_date
 from .readme import (
     Section,
@@ -206,8 +206,10 @@ def render_index(readme: str, sections: list[Section], profile: str, revision: s
 # -- the site --------------------------------------------------------------------------------
 
 
-def default_out(profile: str, root: Path = ROOT) -> Path:
-    """build/report for the paper profile, build/report/<profile> for the others."""
+def default_out(profile: str, root: Path | None = None) -> Path:
+    """build/report for the paper profile, build/report/<profile> for the others, in the
+    checkout (``find_root``)."""
+    root = find_root(root)
     return root / "build" / "report" if profile == "paper" else root / "build" / "report" / profile
 
 
@@ -223,12 +225,13 @@ def build(
     notebook, from ``executed``, by default build/executed/<profile>/). Raises
     FileNotFoundError when a notebook has no executed copy, unless ``allow_missing`` (the
     index then marks it). Returns the files written."""
-    out = Path(out) if out else default_out(profile)
-    executed = Path(executed) if executed else ROOT / "build" / "executed" / profile
-    text = Path(readme or ROOT / "README.md").read_text()
+    root = find_root()
+    out = Path(out) if out else default_out(profile, root)
+    executed = Path(executed) if executed else root / "build" / "executed" / profile
+    text = Path(readme or root / "README.md").read_text()
     sections = notebook_table(text)
     known = {s.notebook for s in sections}
-    unlisted = [nb.stem for nb in notebooks() if nb.stem not in known]
+    unlisted = [nb.stem for nb in notebooks(root) if nb.stem not in known]
     if unlisted:
         raise ValueError(f"README.md's notebook table lacks {', '.join(unlisted)}")
     missing = []
@@ -242,7 +245,7 @@ def build(
         raise FileNotFoundError(
             "no executed notebook " + ", ".join(missing) + f": run make figures PROFILE={profile}"
         )
-    revision = commit()
+    revision = commit(root)
     loaded = {}
     for s in sections:
         if s.executed:

@@ -19,12 +19,14 @@ from pathlib import Path
 
 import nbformat
 
-from ..pipeline import ROOT, figure_dir
+from ..pipeline import figure_dir, find_root
 from .readme import _FIGURE_REPR, _WIDGET, FIGURE_SCALE, TABLE_ROWS_SHOWN
 
 
-def commit(root: Path = ROOT) -> str:
-    """The commit of ``root``, with "+ local changes" when its tree is not clean."""
+def commit(root: Path | None = None) -> str:
+    """The commit of ``root`` (the checkout, ``find_root``), with "+ local changes" when its
+    tree is not clean."""
+    root = find_root(root)
     try:
         head = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True
@@ -50,7 +52,7 @@ def run_date(end_time: str) -> str:
 
 def _relative(path: str) -> str:
     try:
-        return str(Path(path).resolve().relative_to(ROOT))
+        return str(Path(path).resolve().relative_to(find_root()))
     except (ValueError, OSError):
         return path
 

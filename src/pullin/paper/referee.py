@@ -1,0 +1,164 @@
+"""Judge a rerun's outputs against the committed ones, file by file, as a referee would:
+
+- ``identical``: the same bytes (sha256);
+- ``within tolerance``: a table whose every cell agrees within its column's tolerance
+  (``pullin.paper.tables``; the worst cell is named, in units of its tolerance), a figure whose
+  image differs by at most ``IMAGE_TOLERANCE`` RMS (matplotlib's ``compare_images``; PDFs are
+  rendered with ghostscript first), a manifest that lists the same files;
+- ``different``: anything else (the cells, the image difference, the file missing on one side).
+
+Only ``different`` is a failure: another CPU's rounding (numpy's SIMD dispatch) moves the last
+bits of a computation, never a number beyond its stated accuracy."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import tables
+from .notebook import read_table
+
+IDENTICAL, WITHIN, DIFFERENT = "identical", "within tolerance", "different"
+# RMS of the 8-bit pixel difference: a shifted antialiased edge moves a few pixels by a few
+# levels (RMS < 0.1 at our sizes); a moved curve or a changed colour is RMS > 1
+IMAGE_TOLERANCE = 0.5
+# figures that draw sampled indicators of chaotic orbits (tables.SCHEMA's ``sampled``
+# columns), and their tolerance: chaos_standard colours the standard map's starts by their
+# digits, which another libm moves on its chaotic orbits (RMS 15.6 PNG, 22.3 PDF under
+# ``make reproduce EMULATE=1``); a blank or another figure is RMS > 60
+SAMPLED_FIGURES = {"chaos_standard": 40.0}
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One file's outcome and what it rests on."""
+
+    name: str
+    outcome: str
+    detail: str = ""
+
+    def line(self) -> str:
+        return f"{self.outcome:>16}: {self.name}" + (f"  ({self.detail})" if self.detail else "")
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def compare_table(ours: Path, theirs: Path) -> Verdict:
+    """A CSV compared cell by cell within its columns' tolerances (``tables.SCHEMA``)."""
+    name, table = ours.name, ours.stem
+    a, b = read_table(ours), read_table(theirs)
+    if list(a) != list(b):
+        return Verdict(name, DIFFERENT, f"columns {list(a)} against {list(b)}")
+    rows = {len(v) for v in a.values()} | {len(v) for v in b.values()}
+    if len(rows) != 1:
+        return Verdict(name, DIFFERENT, "another number of rows")
+    bad, worst = [], (0.0, "")
+    for key in a:
+        try:
+            spec = tables.column(table, key)
+        except KeyError as err:
+            return Verdict(name, DIFFERENT, str(err.args[0]))
+        for i, (x, y) in enumerate(zip(a[key], b[key], strict=True)):
+            if isinstance(x, str) or isinstance(y, str):
+                if str(x) != str(y):
+                    bad.append(f"{key}[{i}]: {x!r} against {y!r}")
+                continue
+            if spec.gate is not None:  # compared only where the gate column is regular on both
+                gate = tables.column(table, spec.gate)
+                if not (a[spec.gate][i] > gate.threshold and b[spec.gate][i] > gate.threshold):
+                    continue
+            if not spec.agrees(float(x), float(y)):
+                bad.append(f"{key}[{i}]: {x!r} against {y!r} (tolerance {spec.tolerance:g})")
+                continue
+            spread = spec.spread(float(x), float(y))
+            if spread > worst[0]:
+                worst = (spread, f"{key}[{i}]: {x!r} against {y!r}, tolerance {spec.tolerance:g}")
+    if bad:
+        more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
+        return Verdict(name, DIFFERENT, "; ".join(bad[:5]) + more)
+    detail = (
+        f"worst cell {worst[1]} ({worst[0]:.2g} of it)"
+        if worst[1]
+        else "every cell equal, or in the same class"
+    )
+    return Verdict(name, WITHIN, detail)
+
+
+def compare_image(ours: Path, theirs: Path, tolerance: float = IMAGE_TOLERANCE) -> Verdict:
+    """A PNG or PDF compared as images (``matplotlib.testing.compare.compare_images``, RMS of
+    the 8-bit difference); the comparison runs on copies, so neither folder gets the
+    converted or diff images."""
+    from matplotlib.testing.compare import compare_images
+
+    if ours.suffix == ".pdf" and shutil.which("gs") is None:
+        return Verdict(ours.name, DIFFERENT, "ghostscript (gs) is needed to compare PDFs")
+    with tempfile.TemporaryDirectory() as tmp:
+        expected = Path(tmp) / f"expected{ours.suffix}"
+        actual = Path(tmp) / f"actual{ours.suffix}"
+        shutil.copyfile(theirs, expected)
+        shutil.copyfile(ours, actual)
+        try:
+            result = compare_images(str(expected), str(actual), tolerance, in_decorator=True)
+        except Exception as err:  # a size mismatch or an unreadable file
+            return Verdict(ours.name, DIFFERENT, f"cannot be compared as images: {err}")
+    if result is None:
+        return Verdict(ours.name, WITHIN, f"image RMS within {tolerance}")
+    return Verdict(ours.name, DIFFERENT, f"image RMS {result['rms']:.3g} > {tolerance}")
+
+
+def compare_manifest(ours: Path, theirs: Path) -> Verdict:
+    """A manifest lists sha256s of files judged on their own: it agrees when it names the
+    same notebook and the same files."""
+    a, b = json.loads(ours.read_text()), json.loads(theirs.read_text())
+    if a.get("notebook") != b.get("notebook") or sorted(a["files"]) != sorted(b["files"]):
+        return Verdict(ours.name, DIFFERENT, "another notebook or list of files")
+    moved = sum(a["files"][k] != b["files"][k] for k in a["files"])
+    return Verdict(ours.name, WITHIN, f"the same {len(a['files'])} files, {moved} with new bytes")
+
+
+def judge(ours: str | Path, committed: str | Path) -> list[Verdict]:
+    """Every file of ``ours`` and ``committed`` (hidden files aside), judged."""
+    ours, committed = Path(ours), Path(committed)
+
+    def names(folder: Path) -> set[str]:
+        return {p.name for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")}
+
+    mine, theirs = names(ours), names(committed)
+    verdicts = []
+    for name in sorted(mine | theirs):
+        if name not in mine or name not in theirs:
+            side = "the rerun" if name not in mine else "the committed folder"
+            verdicts.append(Verdict(name, DIFFERENT, f"missing from {side}"))
+            continue
+        a, b = ours / name, committed / name
+        if _digest(a) == _digest(b):
+            verdicts.append(Verdict(name, IDENTICAL))
+        elif name.endswith(".csv"):
+            verdicts.append(compare_table(a, b))
+        elif name.endswith((".png", ".pdf")):
+            stem = name.rsplit(".", 1)[0]
+            verdicts.append(compare_image(a, b, SAMPLED_FIGURES.get(stem, IMAGE_TOLERANCE)))
+        elif name.endswith(".manifest.json"):
+            verdicts.append(compare_manifest(a, b))
+        else:
+            verdicts.append(Verdict(name, DIFFERENT, "not a table, figure or manifest"))
+    return verdicts
+
+
+def summary(verdicts: list[Verdict]) -> str:
+    counts = {k: sum(v.outcome == k for v in verdicts) for k in (IDENTICAL, WITHIN, DIFFERENT)}
+    return ", ".join(f"{n} {k}" for k, n in counts.items()) + f" (of {len(verdicts)} files)"
+
+
+def failed(verdicts: list[Verdict]) -> bool:
+    """Whether any file is ``different``."""
+    return any(v.outcome == DIFFERENT for v in verdicts)
+
+
+__all__ = ["DIFFERENT", "IDENTICAL", "WITHIN", "Verdict", "failed", "judge", "summary"]

@@ -1,0 +1,439 @@
+"""The schema of every committed table: for each column, how it is written and how far another
+machine's value may lie from it.
+
+A column's digits follow from its accuracy, stated once here: a relative accuracy ``tol`` is
+written with the significant digits whose last unit is at most tol/10, an absolute one with the
+decimals whose last unit is at most tol/10. So the rounding noise of another CPU (about 1e-10
+relative: numpy's SIMD dispatch, see the README) sits far below the last written digit, and
+``make reproduce`` compares each cell within the column's tolerance. Residuals are written as an
+upper bound (the next power of ten) and compared against the limit they certify; parameters,
+labels and counts are written exactly. Values that vanish by symmetry come out as 0 in an
+absolute column (a test checks the symmetry).
+
+``Outputs.table`` refuses a column this schema does not name: every committed number has its
+digits and its tolerance written down here."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fnmatch import fnmatchcase
+
+from .pins import TOLERANCES
+
+
+@dataclass(frozen=True)
+class Column:
+    """How a column is written and compared.
+
+    kind: ``exact`` (parameters and labels: written to 10 significant digits, compared to
+    1e-9 relative); ``count`` and ``share`` (counts and fractions of a grid's labels, k/n:
+    written exactly, compared within ``tolerance``, relative for a count, absolute for a
+    share: a start in the chaotic layer flips its label under any perturbation);
+    ``relative`` or ``absolute`` (written with the digits ``tolerance`` supports, compared
+    within it); ``bound`` (a residual: written as the next power of ten above it, compared as
+    "at most ``tolerance``"); ``sampled`` (a finite-time indicator along an orbit that
+    rounding perturbs, as on a chaotic orbit or at the double-precision floor: written to
+    ``tolerance``'s decimals, compared by its side of ``threshold``, or within ``tolerance``
+    in the rows where the ``gate`` column is on its regular side on both machines)."""
+
+    kind: str
+    tolerance: float
+    why: str
+    threshold: float | None = None  # sampled: the class boundary (regular above or below)
+    gate: str | None = None  # sampled: compared within tolerance where this column is regular
+
+    def __post_init__(self):
+        if self.kind not in ("exact", "count", "share", "relative", "absolute", "bound", "sampled"):
+            raise ValueError(f"Column kind = {self.kind!r} is unknown")
+        if not self.tolerance > 0:
+            raise ValueError(f"Column tolerance = {self.tolerance!r} must be > 0")
+
+    @property
+    def digits(self) -> int:
+        """Significant digits (relative) or decimals (absolute) written: the last unit is at
+        most a tenth of the tolerance."""
+        if self.kind == "relative":
+            return max(1, math.ceil(2 - math.log10(self.tolerance) - 1e-9))
+        if self.kind in ("absolute", "sampled"):
+            return max(0, math.ceil(1 - math.log10(self.tolerance) - 1e-9))
+        return 10
+
+    def format(self, value: float) -> str:
+        """``value`` as it is written in the CSV (nan as an empty field)."""
+        if math.isnan(value):
+            return ""
+        if math.isinf(value):
+            raise ValueError(f"an infinite value {value} cannot be committed")
+        if self.kind in ("exact", "count", "share", "relative"):
+            text = format(value, f".{self.digits}g")
+        elif self.kind in ("absolute", "sampled"):
+            text = format(value, f".{self.digits}f")
+            if "." in text:
+                text = text.rstrip("0").rstrip(".")
+        else:  # bound: 0, or the next power of ten at or above the value
+            if value < 0:
+                raise ValueError(f"a residual {value} below 0 cannot be written as a bound")
+            text = "0" if value == 0 else format(10.0 ** math.ceil(math.log10(value)), ".0e")
+        return "0" if text in ("-0", "-0.0") else text
+
+    def agrees(self, ours: float, theirs: float) -> bool:
+        """Whether two written values agree within the column's tolerance."""
+        if math.isnan(ours) or math.isnan(theirs):
+            return math.isnan(ours) and math.isnan(theirs)
+        if self.kind == "bound":
+            return (ours <= self.tolerance and theirs <= self.tolerance) or ours == theirs
+        if self.kind == "sampled" and self.threshold is not None:
+            return (ours > self.threshold) == (theirs > self.threshold)
+        if self.kind == "exact":
+            return abs(ours - theirs) <= 1e-9 * max(abs(ours), abs(theirs))
+        if self.kind in ("count", "share"):
+            scale = max(abs(ours), abs(theirs)) if self.kind == "count" else 1.0
+            return abs(ours - theirs) <= self.tolerance * scale
+        scale = max(abs(ours), abs(theirs)) if self.kind == "relative" else 1.0
+        # the tolerance plus one unit of each side's last digit (a rounding straddle)
+        unit = 10.0**-self.digits * (10 if self.kind == "relative" else 1)
+        return abs(ours - theirs) <= (self.tolerance + unit) * scale
+
+    def spread(self, ours: float, theirs: float) -> float:
+        """|ours - theirs| in units of the tolerance (0 for agreeing bounds and exact cells)."""
+        if self.kind in ("bound", "exact", "sampled") or math.isnan(ours) or math.isnan(theirs):
+            return 0.0 if self.agrees(ours, theirs) else math.inf
+        relative = self.kind in ("relative", "count")
+        scale = max(abs(ours), abs(theirs)) if relative else 1.0
+        return abs(ours - theirs) / (self.tolerance * scale) if scale else 0.0
+
+
+def exact(why: str = "a parameter, label or count") -> Column:
+    return Column("exact", 1e-9, why)
+
+
+def relative(tolerance: float, why: str) -> Column:
+    return Column("relative", tolerance, why)
+
+
+def absolute(tolerance: float, why: str) -> Column:
+    return Column("absolute", tolerance, why)
+
+
+def count(tolerance: float, why: str) -> Column:
+    return Column("count", tolerance, why)
+
+
+def share(tolerance: float, why: str) -> Column:
+    return Column("share", tolerance, why)
+
+
+def sampled(
+    tolerance: float, why: str, threshold: float | None = None, gate: str | None = None
+) -> Column:
+    return Column("sampled", tolerance, why, threshold, gate)
+
+
+def bound(limit: float, why: str, gate: str | None = None) -> Column:
+    return Column("bound", limit, why, gate=gate)
+
+
+def pinned(name: str, why: str = "") -> Column:
+    """A column with the tolerance of its pin in ``pins.TOLERANCES``."""
+    pin = TOLERANCES[name]
+    text = f"pin {name}: {pin.why}" + (f"; {why}" if why else "")
+    return Column("relative" if pin.relative else "absolute", pin.tolerance, text)
+
+
+# shared columns
+GIVEN = exact("a parameter of the run (from the params file or a grid of them)")
+LABEL = exact("a label or a count of a deterministic procedure")
+FLAG = exact("a 0/1 check")
+# fractions of a grid's labels: written exactly (k/n); a start in the chaotic layer flips its
+# label under any perturbation, so another machine may move a few of them
+FRACTION = share(TOLERANCES["bounded_fraction_40"].tolerance, "pin bounded_fraction_40")
+BASIN_FRACTION = share(TOLERANCES["basin_fraction_30"].tolerance, "pin basin_fraction_30")
+REGULAR_FRACTION = share(TOLERANCES["regular_fraction"].tolerance, "pin regular_fraction")
+SAFE_FRACTION = share(TOLERANCES["atlas_safe_fraction"].tolerance, "pin atlas_safe_fraction")
+RADIUS = share(TOLERANCES["atlas_integrity_radius"].tolerance, "a distance on the grid")
+ATLAS_REGULAR = share(TOLERANCES["atlas_regular_fraction"].tolerance, "pin atlas_regular_fraction")
+# a quantity without a pin or a step check of its own: 8 digits, 100x above another machine's
+# rounding noise (1e-10) and above every digit the notebooks print or plot
+UNPINNED = relative(1e-6, "no pin of its own: 8 digits, above every printed or plotted digit")
+UNPINNED_COORDINATE = absolute(1e-7, "no pin of its own: 8 decimals of a phase-space coordinate")
+RESIDUAL = bound(1e-9, "a Newton or return residual: certified below 1e-9")
+ROUNDOFF = bound(1e-12, "a rounding-level difference: certified below 1e-12")
+STEP_CHECK = {
+    "quantity": LABEL,
+    "steps_per_period": GIVEN,
+    "at_N": UNPINNED,
+    "at_2N": UNPINNED,
+    "difference": relative(1e-3, "a difference of two written values: 4 digits"),
+    "tolerance": UNPINNED,
+    "within": FLAG,
+}
+
+SCHEMA: dict[str, dict[str, Column]] = {
+    # 01 theorems
+    "theorem21_checks": {
+        "force": LABEL,
+        "lam": GIVEN,
+        "delta": GIVEN,
+        "verdict": LABEL,
+        "x_lower": relative(1e-8, "a root of Theorem 2.1's bound (brentq to 1e-14)"),
+        "x_upper": relative(1e-8, "a root of Theorem 2.1's bound (brentq to 1e-14)"),
+        "T_orbits_found": LABEL,
+        "orbit_in_interval_min_x": pinned("T_point"),
+        "orbit_in_interval_max_x": pinned("T_point"),
+        "orbit_in_interval_steps_per_period": GIVEN,
+        "orbit_in_interval_kind": LABEL,
+        "pull_in_fraction": FRACTION,
+    },
+    "free_period_lemma": {
+        "alpha": GIVEN,
+        "lam": GIVEN,
+        "lam_over_sknw19": GIVEN,
+        "period": pinned("free_period"),
+        "engine_return_error": ROUNDOFF,
+    },
+    "pull_in_lemma": {
+        "delta": GIVEN,
+        "lam_sufficient": relative(1e-10, "a closed form (Lemma 2.3)"),
+        "lam_pull_in_c*": pinned("pull_in_voltage"),
+        "lam_existence_A_alpha": relative(1e-10, "a closed form (eq. 3.3)"),
+        "pull_in_fraction_above_sufficient": FRACTION,
+        "latest_exit_period": LABEL,
+    },
+    # 02 graphene bounds
+    "a_alpha": {
+        "alpha": GIVEN,
+        "A_alpha_closed_form": relative(1e-10, "eq. 3.3 without cancellations, exact to 1e-15"),
+        "A_alpha_maximisation": relative(1e-9, "bounded maximisation; equals eq. 3.3 to 1e-9"),
+        "relative_difference": bound(1e-9, "the maximisation against eq. 3.3: below 1e-9"),
+        "A_alpha_printed_eq_3_3": relative(1e-8, "the printed form cancels: 3e-13 at 1e-4"),
+        "printed_relative_difference": bound(1e-9, "the printed form against the maximisation"),
+    },
+    "sknw19_pull_in": {
+        "alpha": GIVEN,
+        "lambda2_sknw19": relative(1e-10, "a closed form (the energy turning point)"),
+        "lambda2_simulated": pinned("sknw19_bisection"),
+        "relative_difference": bound(1e-8, "the pin sknw19_bisection"),
+        "A_alpha_static": relative(1e-10, "eq. 3.3 without cancellations, exact to 1e-15"),
+    },
+    "amplitude_lemmas": {
+        "alpha": GIVEN,
+        "lam": GIVEN,
+        "delta": GIVEN,
+        "branch": LABEL,
+        "kind": LABEL,
+        "max_x": UNPINNED,
+        "min_x": UNPINNED,
+        "upper_bound": relative(1e-10, "a closed form (Lemma 3.3)"),
+        "swing": UNPINNED,
+        "e7_bound": relative(1e-10, "a closed form (eq. 3.7)"),
+        "range_bound": relative(1e-10, "a closed form (Lemma 3.3)"),
+        "range_bound_printed": relative(1e-10, "a closed form (Lemma 3.3 as printed)"),
+        "printed_lemma_3_3_holds": FLAG,
+    },
+    "operational_boundaries": {
+        "panel": LABEL,
+        "alpha": GIVEN,
+        "delta": GIVEN,
+        "lam_existence": relative(1e-10, "a closed form (Theorem 3.1)"),
+        "lam_sknw19": relative(1e-10, "a closed form (SKNW19)"),
+        "lam_pull_in_lemma": relative(1e-10, "a closed form (Lemma 2.3)"),
+        "lam_pull_in_c0": pinned("pull_in_voltage"),
+        "lam_pull_in_small_c": pinned("pull_in_voltage"),
+        "lam_pull_in_c0_found": FLAG,
+        "lam_pull_in_small_c_found": FLAG,
+    },
+    # 03 Poincare sections
+    "pss_chains": {
+        "period": LABEL,
+        "kind": LABEL,
+        "largest_multiplier_modulus": pinned("3T_multiplier"),
+        "x": pinned("3T_point"),
+        "v": pinned("3T_point", "0 on the symmetry line v = 0"),
+    },
+    "pss_3T_drift": {
+        "omega": absolute(1e-9, "a continuation parameter (Newton to 1e-12)"),
+        "point": LABEL,
+        "kind": LABEL,
+        "x": pinned("3T_point"),
+        "v": pinned("3T_point", "0 on the symmetry line v = 0"),
+        "distance_to_origin": pinned("3T_point"),
+    },
+    # 04 amplitudes
+    "amplitude_early_termination": {
+        "starts": GIVEN,
+        "periods": GIVEN,
+        "stopped": count(1e-2, "starts in the chaotic layer may stop elsewhere"),
+        "scan_trajectory_periods": count(1e-2, "a count of periods, as stopped"),
+        "early_trajectory_periods": count(1e-2, "a count of periods, as stopped"),
+        "period_ratio": relative(1e-2, "a ratio of counts, as stopped"),
+        "wrong_fates": LABEL,
+        "worst_amplitude_difference": relative(1e-1, "a worst case over starts: 3 digits"),
+        "tolerance": GIVEN,
+        "over_tolerance": LABEL,
+        "others_identical": FLAG,
+    },
+    "amplitude_convergence": {
+        "study": LABEL,
+        "periods": GIVEN,
+        "steps_per_period": GIVEN,
+        "grid": GIVEN,
+        "bounded_fraction": FRACTION,
+        "labels_differing_from_finest_step": FRACTION,
+    },
+    "amplitude_fates": {"fate": LABEL, "fraction": FRACTION, "grid": GIVEN, "periods": GIVEN},
+    # 05 basins
+    "basin_fractions": {"attractor": LABEL, "fraction": BASIN_FRACTION},
+    "basin_fraction_errors": {
+        "attractor": LABEL,
+        "fraction": BASIN_FRACTION,
+        "fraction_half_grid": BASIN_FRACTION,
+        "grid_error": BASIN_FRACTION,
+        "horizon_error_bound": BASIN_FRACTION,
+    },
+    "basins_step_check": STEP_CHECK,
+    "basins_vs_damping": {
+        "c": GIVEN,
+        "horizon": GIVEN,
+        "T": BASIN_FRACTION,
+        "3T": BASIN_FRACTION,
+        "PULL_IN": BASIN_FRACTION,
+        "UNSETTLED": BASIN_FRACTION,
+        "other_attractors": BASIN_FRACTION,
+    },
+    # 06 damping thresholds
+    "damping_thresholds": {
+        "omega": GIVEN,
+        "period": GIVEN,
+        "c_paper": GIVEN,
+        "c_fold": pinned("fold_10T", "the 10T row's; the other rows' pin is 2e-4"),
+        "c_procedure": relative(1e-2, "a point of a logarithmic damping grid of ratio 1.02"),
+    },
+    "damping_threshold_checks": {
+        "omega": GIVEN,
+        "period": GIVEN,
+        "c_paper": GIVEN,
+        "c_fold": pinned("fold_10T", "the 10T row's; the other rows' pin is 2e-4"),
+        "c_procedure": relative(1e-2, "a point of a logarithmic damping grid of ratio 1.02"),
+        "c_procedure_finite_horizon": relative(1e-2, "a point of the same damping grid"),
+        "procedure_horizon": GIVEN,
+        "c_procedure_strict": relative(1e-2, "a point of the same damping grid"),
+        "strict_periods_max": count(1e-2, "a settling time in periods"),
+        "c_fold_2N": pinned("fold_10T", "the 10T row's; the other rows' pin is 2e-4"),
+        "fold_x": pinned("orbit_end"),
+        "fold_v": pinned("orbit_end"),
+        "fold_residual": RESIDUAL,
+        "procedure_ratio": GIVEN,
+        "confirm_periods": count(1e-2, "a horizon in periods, min(max, 30/(c T))"),
+        "below_attracts": FLAG,
+        "above_no_orbit": FLAG,
+        "above_distance_after": relative(1e-2, "a distance after a drift: its order matters"),
+    },
+    "damping_vs_period": {
+        "period": GIVEN,
+        "c_fold": pinned("fold_10T", "the pin of the longest tabulated period"),
+        "x": pinned("orbit_end"),
+        "v": pinned("orbit_end", "0 on the symmetry line v = 0"),
+        "floquet_rotation": pinned("3T_rotation"),
+    },
+    "fold_curves": {
+        "period": GIVEN,
+        "omega": GIVEN,
+        "c_fold": pinned("fold"),
+        "x": pinned("orbit_end"),
+        "v": pinned("orbit_end"),
+    },
+    # 07 integrity
+    "integrity_erosion": {
+        "omega": GIVEN,
+        "f": GIVEN,
+        **{
+            f"{m}_{s}": SAFE_FRACTION if m == "gim" else RADIUS
+            for m in ("gim", "if", "lim")
+            for s in ("bounded", "regular", "T", "3T")
+        },
+    },
+    "safety_atlas": {
+        "omega": GIVEN,
+        "f": GIVEN,
+        "safe_fraction": SAFE_FRACTION,
+        "integrity_radius": RADIUS,
+        "pull_in_fraction": SAFE_FRACTION,
+        "escaped_fraction": SAFE_FRACTION,
+        "regular_fraction": ATLAS_REGULAR,
+        "regular_integrity_radius": RADIUS,
+    },
+    "integrity_step_check": STEP_CHECK,
+    # 08 regular / chaotic
+    "chaos_fractions": {
+        "omega": GIVEN,
+        "horizon": GIVEN,
+        **{
+            k: REGULAR_FRACTION
+            for k in ("regular", "chaotic", "pull_in", "escaped", "bounded", "undecided")
+        },
+        "grid": GIVEN,
+    },
+    "chaos_chains": {
+        "period": LABEL,
+        "x": pinned("3T_point"),
+        "v": pinned("3T_point", "0 on the symmetry line v = 0"),
+        "rotation": relative(1e-8, "a rational p/n, as found on the plateau"),
+        "rotation_error": ROUNDOFF,
+        "line_starts_locked": LABEL,
+        "plateau_x_min": GIVEN,
+        "plateau_x_max": GIVEN,
+    },
+    # the standard map calls sin at every iterate: another libm moves a chaotic orbit, and a
+    # regular one's digits sit at the double-precision floor (13-15), so these are classes
+    "chaos_standard": {
+        "k": GIVEN,
+        "digits": sampled(1e-2, "WB digits: regular above 10 (the notebook's cut)", 10.0),
+        "megno": sampled(1e-4, "MEGNO: 2 on a regular orbit, growing on a chaotic one", 2.5),
+        "rotation": sampled(1e-11, "a rotation number where the start is regular", gate="digits"),
+        "rotation_error": bound(1e-9, "its distance to the golden mean", gate="digits"),
+    },
+    "chaos_step_check": STEP_CHECK,
+}
+
+
+def column(table: str, name: str) -> Column:
+    """The schema's column ``name`` of ``table`` (a ``*`` in a schema name matches any text);
+    KeyError naming the table and column when the schema does not state it."""
+    columns = SCHEMA.get(table)
+    if columns is None:
+        raise KeyError(f"table {table!r} has no schema in pullin.paper.tables.SCHEMA")
+    if name in columns:
+        return columns[name]
+    for pattern, col in columns.items():
+        if "*" in pattern and fnmatchcase(name, pattern):
+            return col
+    raise KeyError(f"{table}.csv: column {name!r} has no schema in pullin.paper.tables.SCHEMA")
+
+
+def describe(table: str | None = None) -> str:
+    """The schema as Markdown, one row per column: what is written and why
+    (``python -m pullin.paper.tables [TABLE]``)."""
+    lines = ["| table | column | written | tolerance | why |", "| --- | --- | --- | --- | --- |"]
+    for name, columns in SCHEMA.items():
+        if table not in (None, name):
+            continue
+        for key, col in columns.items():
+            written = {
+                "relative": f"{col.digits} significant digits",
+                "absolute": f"{col.digits} decimals",
+                "bound": "next power of ten above",
+            }.get(col.kind, "exactly")
+            compared = "at most" if col.kind == "bound" else "exact" if col.kind == "exact" else ""
+            scale = " relative" if col.kind in ("relative", "count") else ""
+            tol = f"{compared} {col.tolerance:g}{scale}".strip()
+            if col.kind == "exact":
+                tol = "exact (1e-9 relative)"
+            lines.append(f"| {name} | {key} | {written} | {tol} | {col.why} |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    import sys
+
+    print(describe(sys.argv[1] if len(sys.argv) > 1 else None))
