@@ -280,10 +280,10 @@ def test_a_horizon_too_large_for_memory_is_refused_up_front(p13, monkeypatch):
     of 2 M periods): ``scan(..., stop_regular=True)`` at 10^9 periods on a 100^2 grid would
     need 335 GiB. It, ``classify`` and ``weight_tables`` are refused before anything is
     allocated, in one line naming periods (or the horizon), the memory and the limit."""
-    import pullin.integrate.ensemble as ensemble
+    import pullin._memory as memory
     from pullin.chaos.birkhoff import weight_tables
 
-    monkeypatch.setattr(ensemble, "memory_limit", lambda: 16 * 2**30)
+    monkeypatch.setattr(memory, "memory_limit", lambda: 16 * 2**30)
     X, V = np.meshgrid(np.linspace(-0.4, 0.55, 100), np.linspace(-0.4, 0.4, 100))
     limit = r", over the limit of 16\.0 GiB \(this machine's memory\): use a shorter horizon"
     with pytest.raises(ValueError, match=r"^periods = 1000000000 needs 33\d\.\d GiB .*" + limit):

@@ -281,7 +281,7 @@ def test_an_interrupt_lands_within_a_second_of_work(tmp_path):
             """
             import json, signal, sys, time
             import numpy as np
-            import pullin.integrate.ensemble as ensemble
+            import pullin._memory as memory
             from pullin import Params, scan
             signal.signal(signal.SIGINT, signal.default_int_handler)
             calls, kernel = [], ensemble.ensemble_kernel
@@ -367,10 +367,10 @@ def test_recorded_sections_that_would_not_fit_in_memory_are_refused_up_front(mon
     """``record=True`` keeps every section state, (n, periods + 1, 2) floats: a horizon that
     makes them larger than the machine's memory is refused before anything is allocated, in
     one line naming periods, the memory needed and the limit."""
-    import pullin.integrate.ensemble as ensemble
+    import pullin._memory as memory
 
-    assert ensemble.memory_limit() > 2**27
-    monkeypatch.setattr(ensemble, "memory_limit", lambda: 16 * 2**30)
+    assert memory.memory_limit() > 2**27
+    monkeypatch.setattr(memory, "memory_limit", lambda: 16 * 2**30)
     p = Params(0.5, 0.01, 0.3, 1.3)
     with pytest.raises(ValueError) as refused:
         section_orbits(p, np.zeros(1000), np.zeros(1000), 10**9)

@@ -19,7 +19,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..integrate.ensemble import check_memory
+from .._memory import check_memory
 
 DIG_CAP = 17.0  # the digits of two averages that agree to the last bit
 

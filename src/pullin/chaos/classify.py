@@ -23,8 +23,9 @@ from enum import IntEnum
 
 import numpy as np
 
+from .._memory import check_memory
 from ..fates import Fate, FateRule
-from ..integrate.ensemble import ScanResult, check_memory, exits_and_amplitudes
+from ..integrate.ensemble import ScanResult, exits_and_amplitudes
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params

@@ -58,8 +58,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._memory import check_memory
 from ..fates import Fate
-from ..integrate.ensemble import ScanResult, check_memory, exits_and_amplitudes, scan
+from ..integrate.ensemble import ScanResult, exits_and_amplitudes, scan
 from ..integrate.kernels import TILE
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
 from ..model import Params

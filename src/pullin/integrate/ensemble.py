@@ -5,7 +5,6 @@ ends captured trajectories through it)."""
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -13,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm.auto import tqdm
 
+from .._memory import check_memory
 from ..fates import Fate, FateRule, fate_rule, initial_fates
 from ..model import Params
 from .kernels import TILE, ensemble_kernel
@@ -25,7 +25,6 @@ CALL_SECONDS = 0.25
 FIRST_CHUNK_STEPS = 5e6  # trajectory-steps of the first kernel call (then CALL_SECONDS)
 FIRST_HOOK_CODE = 3  # fate codes a hook may set to end trajectories (below: Fate)
 BACKENDS = ("cpu", "cuda")
-MEMORY_FALLBACK = 16 * 2**30  # bytes: the memory limit where the machine's cannot be read
 
 
 @dataclass(frozen=True)
@@ -94,26 +93,6 @@ class EnsembleState:
 
 
 ChunkHook = Callable[[EnsembleState], None]
-
-
-def memory_limit() -> int:
-    """The most bytes one call's arrays may take: the machine's physical memory
-    (MEMORY_FALLBACK where it cannot be read)."""
-    try:
-        return int(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-    except (AttributeError, ValueError, OSError):
-        return MEMORY_FALLBACK
-
-
-def check_memory(nbytes: float, cause: str, what: str, remedy: str) -> None:
-    """A one-line ValueError, before anything is allocated, when ``what`` would take
-    ``nbytes`` (sized by ``cause``, e.g. 'periods = 1000000000') over ``memory_limit()``."""
-    limit = memory_limit()
-    if nbytes > limit:
-        raise ValueError(
-            f"{cause} needs {nbytes / 2**30:.1f} GiB for {what}, over the limit of "
-            f"{limit / 2**30:.1f} GiB (this machine's memory): {remedy}"
-        )
 
 
 def exits_and_amplitudes(fate, when, amp, steps: int) -> tuple[np.ndarray, np.ndarray]:
@@ -201,7 +180,7 @@ def run_ensemble(
         As for ``scan``.
     record : bool
         Return every section state (refused up front, a ValueError, if they would not fit in
-        ``memory_limit()``).
+        ``pullin._memory.memory_limit()``).
     chunk : int or callable, optional
         Periods per kernel call, or a schedule ``chunk(done) -> periods`` (default: timed).
     hook : ChunkHook, optional
