@@ -281,7 +281,7 @@ def test_an_interrupt_lands_within_a_second_of_work(tmp_path):
             """
             import json, signal, sys, time
             import numpy as np
-            import pullin._memory as memory
+            import pullin.integrate.ensemble as ensemble
             from pullin import Params, scan
             signal.signal(signal.SIGINT, signal.default_int_handler)
             calls, kernel = [], ensemble.ensemble_kernel
