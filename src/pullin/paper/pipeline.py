@@ -330,15 +330,16 @@ def reproduce(
 
     directory = Path(directory).resolve()
     figures, executed = directory / "figures", directory / "executed"
-    os.environ["PULLIN_CACHE_DIR"] = str(directory / "cache")
+    values = {"PULLIN_CACHE_DIR": str(directory / "cache")}
     if emulate:
         emulated = other_target()
-        os.environ.update(emulated, NUMBA_CACHE_DIR=str(directory / "numba_cache"))
+        values |= {**emulated, "NUMBA_CACHE_DIR": str(directory / "numba_cache")}
         print(f"[reproduce {profile}] emulating another CPU: {emulated}", flush=True)
-    for nb in notebooks():
-        print(f"[reproduce {profile}] {nb.name}", flush=True)
-        out = execute(nb, profile, figures=figures, executed=executed)
-        print(timing_table(out), flush=True)
+    with _environment(**values):  # for the kernels only: this process is left as it was
+        for nb in notebooks():
+            print(f"[reproduce {profile}] {nb.name}", flush=True)
+            out = execute(nb, profile, figures=figures, executed=executed)
+            print(timing_table(out), flush=True)
     return judge(figures, figure_dir(profile))
 
 

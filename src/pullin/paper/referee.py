@@ -29,7 +29,7 @@ IMAGE_TOLERANCE = 0.5
 # figures that draw sampled indicators of chaotic orbits (tables.SCHEMA's ``sampled``
 # columns), and their tolerance: chaos_standard colours the standard map's starts by their
 # digits, which another libm moves on its chaotic orbits (RMS 15.6 PNG, 22.3 PDF under
-# ``make reproduce EMULATE=1``); a blank or another figure is RMS > 60
+# ``make reproduce EMULATE=1``)
 SAMPLED_FIGURES = {"chaos_standard": 40.0}
 
 
