@@ -134,9 +134,11 @@ assert found == set(cfg.chain_periods), "a chain of Fig. 4 was not found"
 # ## The 3T points move towards the origin and vanish near omega = 1.38
 #
 # The elliptic 3T orbit of the smallest omega continued in omega at c = 0 up to
-# `drift_omega_max`: its three points drift towards the central T orbit and the branch turns
-# back (as the hyperbolic 3T orbit) where the two meet the T orbit; notebook 06 shows that this
-# happens where the T orbit's rotation number is 1/3.
+# `drift_omega_max`: its three points drift towards the central T orbit, and the branch turns
+# back (as the hyperbolic 3T orbit) at the fold where the elliptic and the hyperbolic 3T orbits
+# meet, away from the T orbit; beyond it no 3T orbit is left near the centre. Notebook 06 shows
+# that the T orbit's 1:3 resonance lies just below the fold: the hyperbolic orbit passes
+# through the T orbit there without a bifurcation.
 
 # %%
 w0, w1 = min(cfg.omegas), cfg.drift_omega_max
@@ -154,6 +156,10 @@ for w, kind, orbit in zip(branch.values, branch.kinds, orbits, strict=True):
 drift = {k: np.array(v) for k, v in out.table("pss_3T_drift", drift).items()}
 end = branch.folds[0] if branch.folds else None
 print("3T branch ends" + (f" at omega = {end.value:.5f}" if end else f": {branch.end}"))
+if end:  # a 3T fold, not the T orbit at its 1:3 resonance (which solves the fold system too)
+    gap = np.hypot(*(end.point - central_orbit(section4(end.value), steps_per_period=N).points[0]))
+    print(f"at {(np.round(end.point, 5) + 0.0).tolist()}, {gap:.4f} from the central T orbit")
+    assert gap > 0.01, "the branch's fold is the central T orbit"
 background = sections(1.3 if 1.3 in cfg.omegas else cfg.omegas[0])
 out.figure(figures.pss_3T_drift(background, drift, end), "pss_3T_drift")
 

@@ -47,7 +47,7 @@ step_grid: int = 30  # initial conditions per axis of the step study
 step_periods: int = 100  # horizon of the step study
 steps: list[int] = [64, 128]  # steps per period of the step study
 steps_per_period: int = 64  # steps per period of the map (the step check below)
-stop_regular: bool = True  # stop each start once it is regular (CPU; checked below)
+stop_regular: bool = True  # stop each start once it looks regular (CPU; checked below)
 check_grid: int = 30  # initial conditions per axis of that check, at the full horizon
 backend: str = "cpu"  # "cpu", or "cuda" to run the scans on a GPU (then stop_regular: false)
 
@@ -56,7 +56,7 @@ import numpy as np
 
 from pullin import Fate, Params, central_orbit, scan, symmetric_orbits
 from pullin.cache import cached_result
-from pullin.chaos import compare_early_termination
+from pullin.chaos import compare_early_termination, scan_until_regular
 from pullin.paper import figures_maps as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.paper.pins import TOLERANCES
@@ -85,23 +85,30 @@ p = Params(alpha=cfg.alpha, Vd=cfg.Vd, f=cfg.f, omega=cfg.omega)
 
 
 def amplitude_scan(n, periods, N, stop_regular=False):
-    """``scan`` of an n x n grid of the domain (cached on disk under its inputs)."""
+    """``scan`` of an n x n grid of the domain, or with ``stop_regular``
+    ``pullin.chaos.scan_until_regular`` (cached on disk under its inputs)."""
     X, V = np.meshgrid(np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n))
     inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N, "stop": stop_regular}
+    if stop_regular:
+        compute = lambda: scan_until_regular(  # noqa: E731
+            p, X, V, periods, steps_per_period=N, progress=True
+        )
+        return cached_result("amplitude", inputs, compute, code="pullin.chaos.early")
     compute = lambda: scan(  # noqa: E731
-        p, X, V, periods, steps_per_period=N, progress=True, backend=cfg.backend,
-        stop_regular=stop_regular,
-    )  # fmt: skip
+        p, X, V, periods, steps_per_period=N, progress=True, backend=cfg.backend
+    )
     return cached_result("amplitude", inputs, compute, code="pullin.integrate")
 
 
 # %% [markdown]
 # ## The map (cached on disk under its parameters and the code version)
 #
-# With `stop_regular` (beyond the paper: notebook 08), a start stops as soon as its orbit is
-# classified regular, on an invariant circle or inside an island, where it stays bounded
-# forever: it keeps the fate BOUNDED and the amplitude reached so far. The next section checks
-# that this changes no fate and moves no amplitude by more than 1e-3.
+# With `stop_regular` (beyond the paper: notebook 08), `pullin.chaos.scan_until_regular` stops
+# a start as soon as its orbit looks regular (on an invariant circle or an island torus, by its
+# Birkhoff digits): it keeps the fate BOUNDED and the amplitude reached so far, predicted, not
+# integrated to the horizon. Its stop rule was validated against the full horizon in a box of
+# parameters around this one (`pullin.chaos.CALIBRATION.md`, section 7: no fate changed, no
+# amplitude moved by more than 1e-3); the next section checks it again on this grid.
 
 # %%
 amp = amplitude_scan(cfg.grid, cfg.periods, cfg.steps_per_period, cfg.stop_regular)

@@ -20,10 +20,13 @@
 # profile) is labelled by the attractor it settles on (the central T orbit blue, the 3T orbit
 # red, any other attractor found by the fallback in its own colour), or by pull-in (the
 # pull-in colour of every figure; white in the paper),
-# escape to -inf, or UNSETTLED at the horizon (black). A trajectory stops as soon as its fate
-# is certain: when it pulls in or escapes (proved rules, `pullin.fates`) or when it enters a
-# capture ellipse around a stable orbit, which P^n maps into itself while contracting (a
-# sampled check, `pullin.basins`). One mapper does all of it (`AttractorMapper`): it finds the
+# escape to -inf, or UNSETTLED at the horizon (black). A trajectory stops as soon as it is
+# labelled: when it pulls in or escapes (proved rules, `pullin.fates`) or when it enters the
+# capture region of a stable orbit (`pullin.basins`): an inner ellipse that P^n maps into
+# itself while contracting, and an outer one whose starts all reach the inner one. Both are
+# checked on samples around each orbit point (3 rings x 32 points, 4 rings x 48 points), not
+# proved; the outer regions of different attractors are checked to be disjoint, so no start can
+# be claimed twice. One mapper does all of it (`AttractorMapper`): it finds the
 # attractors (the central T orbit, and the 3T orbit continued from the c = 0 elliptic one),
 # labels the grid, discovers unknown attractors among the unsettled starts and labels those
 # again. Beyond the paper: how the 3T basin shrinks as c approaches the 3T fold.
@@ -123,10 +126,13 @@ title = rf"c = {cfg.c:g}, $\omega$ = {cfg.omega}: basins, {cfg.grid}$^2$ ICs, ho
 out.figure(figures.basins_fig7(xs, vs, result, title), "basins_fig7")
 
 # %% [markdown]
-# **Error estimate.** Labels of attractors, pull-in and escape are certain (capture ellipses and
-# proved rules), so the horizon can only leave trajectories UNSETTLED: each attractor's true
-# fraction lies in [f, f + f_UNSETTLED]. The grid error is estimated by the same fractions on
-# the half-resolution subgrid.
+# **Error estimate.** Pull-in and escape labels are proved (`pullin.fates`); an attractor's
+# label rests on its sampled capture region, which is tested, not proved: `tests/test_basins.py`
+# maps random points of each region other than the samples and compares the labels of a 14^2
+# grid of this domain with plain integration to 9000 periods. Given those labels, the horizon
+# can only leave trajectories UNSETTLED, so `horizon_error_bound` is f_UNSETTLED: each
+# attractor's fraction lies in [f, f + f_UNSETTLED]. `grid_error` is the change from the
+# half-resolution subgrid: an estimate of the grid error, not a bound.
 
 # %%
 names = list(result.names)

@@ -56,6 +56,7 @@ end_omega_max: float = 1.45  # the 3T orbit is continued in omega up to here
 
 # %%
 import numpy as np
+from scipy.optimize import brentq
 
 from pullin import Params, central_orbit, continue_orbit, critical_damping, symmetric_orbits
 from pullin.orbits import damping_threshold, damping_vs_period, fold_curve
@@ -122,12 +123,18 @@ assert all(len(v) == 1 for v in families.values()), "the table's orbit is not un
 # %% [markdown]
 # ## c_fold and c_procedure, against the paper
 #
-# For each row (`damping_threshold`): c_fold (and again with twice the steps per period),
-# c_procedure on a fixed logarithmic grid of dampings (ratio `procedure_ratio`), and the fold
-# confirmed by direct simulation at (1 -+ `confirm_margin`) c_fold: below, a trajectory started
+# For each row (`damping_threshold`): c_fold, c_procedure on a fixed logarithmic grid of
+# dampings (ratio `procedure_ratio`), and the fold confirmed by direct simulation at
+# (1 -+ `confirm_margin`) c_fold: below, a trajectory started
 # 1e-6 off the stable orbit comes at least twice closer within H = min(`confirm_periods`,
 # 30/(c T)) periods (near a fold one multiplier is close to 1, so convergence is slow); above,
 # Newton finds no nT orbit near the fold point and the trajectory from it drifts away.
+#
+# The published c_fold is the fold at 2N steps per period, with the step-error estimate
+# `c_fold_error` = |c(N) - c(2N)| (`SteppedFold`): the orbits cross the kink of h at x = 0,
+# where the order of the scheme drops and becomes erratic, so no Richardson extrapolation. The
+# fold at 4N (`c_fold_4N`) checks the estimate one halving further; the procedure and the
+# simulations run at N around the fold at N (`c_fold_N`).
 #
 # The procedure: at each damping the stable orbit and its unstable partner (the c = 0
 # hyperbolic orbit on which the branch through the fold returns) are followed by Newton, and a
@@ -141,36 +148,39 @@ rows = {
     key: damping_threshold(families[key][0], branch_max_step=cfg.branch_max_step, **options)
     for key in wanted
 }
-checks = {k: [] for k in ("omega", "period", "c_paper", "c_fold", "c_procedure")}
+checks = {k: [] for k in ("omega", "period", "c_paper", "c_fold", "c_fold_error", "c_procedure")}
 checks |= {k: [] for k in ("c_procedure_finite_horizon", "procedure_horizon", "c_procedure_strict")}
-checks |= {k: [] for k in ("strict_periods_max", "c_fold_2N", "fold_x", "fold_v", "fold_residual")}
+checks |= {k: [] for k in ("strict_periods_max", "c_fold_N", "c_fold_4N", "fold_x", "fold_v")}
+checks["fold_residual"] = []
 checks |= {
     k: [] for k in ("procedure_ratio", "confirm_periods", "below_attracts", "above_no_orbit")
 }
 checks["above_distance_after"] = []
 for (omega, n), r in rows.items():
-    values = (omega, n, PAPER[omega, n], r.fold.value, r.procedure.threshold)
+    c_fold, c_fold_4N = r.steps.value, r.steps.folds[2].value
+    values = (omega, n, PAPER[omega, n], c_fold, r.steps.error, r.procedure.threshold)
     values += (r.finite.threshold, r.horizon, r.strict.threshold, int(r.strict.periods.max()))
-    values += (r.fold_fine.value, *r.fold.point, r.fold.residual, cfg.procedure_ratio)
+    values += (r.fold.value, c_fold_4N, *r.fold.point, r.fold.residual, cfg.procedure_ratio)
     values += (r.check.periods, int(r.check.below_attracts), int(r.check.above_no_orbit))
     values += (r.check.above_distance,)
     for key, value in zip(checks, values, strict=True):
         checks[key].append(value)
     print(
-        f"omega = {omega:<5} {n:>2}T  paper {PAPER[omega, n]:.3g}  fold {r.fold.value:.4g}  "
-        f"procedure {r.procedure.threshold:.4g}  paper/fold {PAPER[omega, n] / r.fold.value:.2f}"
-        f"  paper/procedure {PAPER[omega, n] / r.procedure.threshold:.2f}"
+        f"omega = {omega:<5} {n:>2}T  paper {PAPER[omega, n]:.3g}  fold {c_fold:.4g} "
+        f"+- {r.steps.error:.1e}  procedure {r.procedure.threshold:.4g}  paper/fold "
+        f"{PAPER[omega, n] / c_fold:.2f}  paper/procedure "
+        f"{PAPER[omega, n] / r.procedure.threshold:.2f}"
     )
-out.table("damping_thresholds", {k: checks[k] for k in list(checks)[:5]})
+out.table("damping_thresholds", {k: checks[k] for k in list(checks)[:6]})
 out.table("damping_threshold_checks", checks)
 assert all(r.check.confirmed for r in rows.values()), "a fold was not confirmed"
-assert all(abs(r.fold_fine.value / r.fold.value - 1) < 1e-3 for r in rows.values())
+assert all(r.steps.holds for r in rows.values()), "c(4N) lies outside c(2N) +- c_fold_error"
 assert all(r.procedure.threshold <= r.fold.value * cfg.procedure_ratio for r in rows.values())
 out.figure(figures.damping_bifurcation(rows, PAPER), "damping_bifurcation")
 
 # %% [markdown]
 # **Which definition gives which number.** Every paper value lies below our fold, by a factor
-# 0.67-0.8 (the fold is step-converged to < 3e-4 relative, column `c_fold_2N`). The fold is the
+# 0.67-0.8 (the fold is step-converged to < 3e-4 relative, column `c_fold_error`). The fold is the
 # property of the orbit: beyond it no nT attractor exists at all. The procedure is a property of
 # one initial condition: a trajectory from the c = 0 point stops settling on the nT orbit when
 # the orbit's shrinking basin no longer contains that point, which can happen before the fold.
@@ -191,7 +201,10 @@ out.figure(figures.damping_bifurcation(rows, PAPER), "damping_bifurcation")
 #
 # The paper says so from four points. We compute c_fold for every elliptic symmetric nT orbit
 # at omega = `study_omega` for n = 3 .. `period_max` and fit both a power law c* ~ n^b (the claim
-# is b = -1) and an exponential c* ~ exp(-k n) (`damping_vs_period`).
+# is b = -1) and an exponential c* ~ exp(-k n) (`damping_vs_period`). These c* are at N, with
+# the step-error estimate |c(N) - c(2N)| (`c_fold_error`; empty where the fold cannot be
+# refined at 2N and 4N: the 11T and 19T folds and the smaller 15T one, whose values are not
+# step-converged).
 
 # %%
 study = damping_vs_period(section4(cfg.study_omega), cfg.period_max, steps_per_period=N)
@@ -205,6 +218,7 @@ out.table(
     {
         "period": study.periods,
         "c_fold": study.c_fold,
+        "c_fold_error": study.c_fold_error,
         "x": study.points[:, 0],
         "v": study.points[:, 1],
         "floquet_rotation": study.rotation,
@@ -260,22 +274,39 @@ branch3 = continue_orbit(
 )
 end3 = branch3.folds[0]
 centre = central_orbit(section4(end3.value), steps_per_period=N)
+gap = float(np.hypot(*(end3.point - centre.points[0])))
+
+
+def third_turn(omega):
+    """The central T orbit's Floquet rotation number minus 1/3 (its 1:3 resonance at 0)."""
+    return central_orbit(section4(omega), steps_per_period=N).rotation - 1 / 3
+
+
+resonance = brentq(third_turn, cfg.study_omega, end3.value, xtol=1e-12)
+fold_point, centre_point = ((np.round(z, 5) + 0.0).tolist() for z in (end3.point, centre.points[0]))
 print(
-    f"the 3T orbit ends at omega = {end3.value:.5f} at {np.round(end3.point, 5).tolist()}, on the "
-    f"central T orbit {np.round(centre.points[0], 5).tolist()} whose rotation number there is "
-    f"{centre.rotation:.6f} (1/3 = {1 / 3:.6f})"
+    f"the 3T orbit ends at omega = {end3.value:.5f} at {fold_point}, a fold {gap:.4f} from the "
+    f"central T orbit {centre_point}; the T orbit's rotation number is 1/3 at omega = "
+    f"{resonance:.5f}, {end3.value - resonance:.1e} below"
 )
-assert abs(centre.rotation - 1 / 3) < 1e-4 and np.hypot(*(end3.point - centre.points[0])) < 1e-3
+# the fold joins the elliptic and the hyperbolic 3T orbits away from the T orbit, above the
+# T orbit's 1:3 resonance (which solves the fold system too, and which locate_fold deflates)
+assert {"ELLIPTIC", "HYPERBOLIC"} <= {k.name for k in branch3.kinds}
+assert gap > 0.01 and end3.value > resonance, "the fold found is the T orbit's 1:3 resonance"
 out.figure(figures.damping_fold_curves(curves, PAPER, branch3, end3), "damping_fold_curves")
 
 # %% [markdown]
 # The 3T orbit does what section 4 says (its points move towards the origin as omega grows)
-# and ends at omega = 1.3796, as the paper's "approximately 1.38": the elliptic and the
-# hyperbolic 3T orbits shrink onto the central T orbit and disappear there, exactly where the
-# central orbit's Floquet rotation number passes 1/3 (a 1:3 resonance). Its fold curve c*(omega)
-# falls towards zero at that frequency: near omega = 1.38 any damping kills the 3T attractor.
-# The 4T family lives only in a narrow band: its c* drops from 1.5e-4 at omega = 1.2 to below
-# 1e-5 by omega = 1.22, where the fold can no longer be followed.
+# and ends at omega = 1.37974, as the paper's "approximately 1.38": there the elliptic 3T orbit
+# meets the hyperbolic one at a fold (a double multiplier 1), away from the central T orbit
+# (the distance is printed above), and both disappear. This is not the central orbit's 1:3
+# resonance: the T orbit's Floquet rotation number passes 1/3 at omega = 1.37958, just below
+# the fold, where the hyperbolic 3T orbit passes through the T orbit without a bifurcation of
+# its own (tr DP = -1, so DP^3 = I: the T orbit solves the fold system there too, and
+# `locate_fold` deflates it). The fold curve c*(omega) falls towards zero at the fold: near
+# omega = 1.38 any damping kills the 3T attractor.
+# The 4T family lives only in a narrow band: its c* drops from 1.5e-4 at omega = 1.2 to
+# 2.6e-5 at omega = 1.2185, where the fold can no longer be followed.
 
 # %%
 manifest = out.finish()

@@ -23,8 +23,8 @@
 # * **Erosion profiles**: the global integrity measure GIM (safe area), the integrity factor IF
 #   (largest disc inside the safe basin) and the local measure LIM (largest disc centred on the
 #   attractor) against the forcing amplitude f for several omega, at c = 0 (the bounded set and
-#   its regular part, bounded forever) and c = 1e-3 (the T basin and the 3T basin): GIM as a
-#   fraction of the grid's area, IF and LIM as radii in phase-space units (divide by a
+#   its regular part, notebook 08's REGULAR label) and c = 1e-3 (the T basin and the 3T basin):
+#   GIM as a fraction of the grid's area, IF and LIM as radii in phase-space units (divide by a
 #   reference of your choice, e.g. the unforced value, as the literature does;
 #   `integrity_factor(..., reference_radius=...)`);
 # * **A safety atlas**: the safe fraction, its integrity factor and its regular fraction over the
@@ -109,8 +109,9 @@ print(
 # ## Erosion profiles
 #
 # Per (omega, f) (`erosion_profile`): the bounded set of the grid at c = 0 and its regular part
-# (notebook 08's REGULAR label: starts on invariant circles or island tori, bounded forever,
-# not only until the horizon), and the basins of the T and 3T attractors at c = `basin_c` from
+# (notebook 08's REGULAR label: starts that look like orbits on invariant circles or island
+# tori at the horizon, a finite-time label that none of 2520 calibration starts contradicted
+# within 10^5 periods), and the basins of the T and 3T attractors at c = `basin_c` from
 # the basin mapper (the central T orbit, and the 3T orbit continued from the conservative
 # elliptic one crossing v = 0 inside the grid's x range). A 3T entry of 0 means that no such
 # attractor was found there. The regular labels were calibrated at omega = 1.3, f = 0.3
@@ -120,7 +121,7 @@ print(
 # 0.550 instead of 0.574 on a 40^2 grid). And at 500 periods the label is slow to come: a torus
 # needs more than 6 converged digits, so the regular fraction is a conservative finite-time
 # count (at f = 0.05 every start is bounded, MEGNO is 2 everywhere, and the regular fraction is
-# 0.78-0.84 at 500 periods, 0.91-0.94 at 2000, for omega = 1.1-1.45; the rest UNDECIDED).
+# 0.66-0.84 at 500 periods, 0.91-0.94 at 2000, for omega = 1.1-1.45; the rest UNDECIDED).
 
 # %%
 profile = erosion_profile(

@@ -22,8 +22,11 @@
 # circles does have an answer: `pullin.chaos.classify` labels each start REGULAR (weighted
 # Birkhoff digits of x and of the rotation number above 6 and MEGNO below 2.5, at this checkpoint
 # and the previous one), CHAOTIC (MEGNO above 5), PULL_IN / ESCAPED (the proved fates) or
-# UNDECIDED (neither). The regular fraction at N bounds the forever-bounded fraction from below,
-# the bounded fraction at N from above: the **bracket**, against the horizon.
+# UNDECIDED (neither). The bounded fraction at N bounds the fraction bounded forever from
+# above; the regular fraction at N estimates it from below: the **bracket**, against the
+# horizon. The lower end is a measurement, not a bound: h(x) = x - alpha x|x| is only C^1 at
+# x = 0, below the smoothness KAM theorems assume, so invariant circles are not guaranteed, and
+# a finite orbit cannot show one. What was measured is below the bracket.
 #
 # * the label map at omega = 1.3 on Fig. 3's grid (500 x 500 in the paper profile), and at Fig.
 #   2's four omegas on a coarser grid (150 x 150 and 1000 periods in the paper profile, to keep
@@ -32,8 +35,8 @@
 #   the orbit finder's chains;
 # * the standard map, on which the indicators are validated (Greene's golden circle).
 #
-# Notebook 04 uses the labels to stop regular starts early (`scan(..., stop_regular=True)`) and
-# checks that against the full scan.
+# Notebook 04 uses the digits to stop regular starts early (`pullin.chaos.scan_until_regular`)
+# and checks that against the full scan.
 #
 # The labels need c = 0. The defaults below are the quick profile; `make figures` runs the paper
 # profile.
@@ -67,7 +70,13 @@ import numpy as np
 from pullin import Params, central_orbit, symmetric_orbits
 from pullin.cache import cached_result
 from pullin.chaos import classify
-from pullin.chaos.summary import FRACTION_COLUMNS, chain_check, fractions_table, standard_checks
+from pullin.chaos.summary import (
+    FRACTION_COLUMNS,
+    binomial_interval,
+    chain_check,
+    fractions_table,
+    standard_checks,
+)
 from pullin.paper import figures_chaos as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.paper.pins import step_check
@@ -124,10 +133,30 @@ table = fractions_table(
 out.table("chaos_fractions", {k: table[k] for k in (*FRACTION_COLUMNS, "undecided", "grid")})
 for h in main.horizons[[0, -1]]:
     regular, bounded = main.fractions(h)["REGULAR"], main.bounded_at(h).mean()
-    print(f"N = {h}: regular {regular:.4f} <= bounded forever <= bounded at N {bounded:.4f}")
+    print(f"N = {h}: regular {regular:.4f}, bounded at N {bounded:.4f}")
 suptitle = f"c = 0, {cfg.omegas_grid}$^2$ ICs, labels at {cfg.omegas_periods} periods"
 out.figure(figures.chaos_maps(maps, suptitle + " (orange: pull-in)"), "chaos_map_omegas")
 out.figure(figures.chaos_bracket(table, cfg.omega), "chaos_bracket")
+
+# %% [markdown]
+# **What the REGULAR label was checked against.** REGULAR starts run on to 10^5 periods, at
+# omega = 1.3 (95 % Clopper-Pearson intervals of the rate of REGULAR starts that pull in,
+# printed below):
+#
+# * the calibration grids (`pullin/chaos/CALIBRATION.md`, 50^2 and 40^2): 0 of 2520 REGULAR
+#   starts pulled in within 10^5 periods (0-0.15 %);
+# * the starts that the calibration's early stop stopped on a 100^2 grid (REGULAR at the
+#   checkpoint where it stopped them, often long before 5000 periods): 1 of a random 400 pulled
+#   in before 10^5 periods (0.006-1.4 %);
+# * an independent check (SALI, 10^5 periods) by the issue's reviewer: 0 of 2258 REGULAR starts
+#   on a 60^2 sub-grid of Fig. 3 left within 10^5 periods (0-0.16 %), and none was SALI-chaotic.
+#   The label was also conservative there: 134 UNDECIDED starts were SALI-regular.
+
+# %%
+false_regular = {"calibration grids": (0, 2520), "early stop, 100^2": (1, 400), "SALI": (0, 2258)}
+for what, (k, n) in false_regular.items():
+    low, high = binomial_interval(k, n)
+    print(f"{what}: {k} of {n} pulled in; 95 % interval {100 * low:.2g}-{100 * high:.2g} %")
 
 # %% [markdown]
 # ## The rotation number: its plateaus are the island chains

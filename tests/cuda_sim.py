@@ -2,7 +2,11 @@
 a fresh interpreter: numba's CUDA simulator is chosen when numba.cuda is first imported, from
 NUMBA_ENABLE_CUDASIM in the environment, so it cannot be switched on inside the test process
 (which has imported numba already). A check prints 'ok' or raises; one that cannot run here
-exits with SKIP (77) and says why."""
+exits with SKIP (77) and says why.
+
+These checks import the private ``pullin.integrate._cuda`` and ``_kernels``: they test the GPU
+kernel's implementation against the CPU kernel's, operation for operation, which the public
+``scan(backend="cuda")`` cannot reach."""
 
 from __future__ import annotations
 
@@ -64,8 +68,8 @@ def check_variants() -> None:
     ones (the simulator's own device-function path)."""
     from pullin import Params
     from pullin.fates import fate_rule, initial_fates
-    from pullin.integrate import cuda as gpu
-    from pullin.integrate.kernels import TILE, ensemble_kernel
+    from pullin.integrate import _cuda as gpu
+    from pullin.integrate._kernels import TILE, ensemble_kernel
     from pullin.integrate.schemes import SCHEMES, tables
 
     p = Params(**CASE, c=1e-3)
@@ -115,7 +119,7 @@ def check_device_functions() -> None:
     from numba import cuda
 
     from pullin.fates import fate_code, fate_rule
-    from pullin.integrate import cuda as gpu
+    from pullin.integrate import _cuda as gpu
     from pullin.model import X_CLIP, X_FAR, Params, force
 
     for f in (force, fate_code):
@@ -161,6 +165,113 @@ def check_device_functions() -> None:
     np.testing.assert_array_equal(out, want)
 
 
+def ieee_libdevice(compile_op) -> None:
+    """Map libdevice's dadd_rn, dmul_rn and ddiv_rn (stubs off a GPU) to IEEE double +, * and
+    /, each rounded to nearest: what the intrinsics compute on the device. ``compile_op``
+    wraps each (numba.njit, or the identity for Python)."""
+    from numba.cuda import libdevice
+
+    libdevice.dadd_rn = compile_op(lambda a, b: a + b)
+    libdevice.dmul_rn = compile_op(lambda a, b: a * b)
+    libdevice.ddiv_rn = compile_op(lambda a, b: a / b)
+
+
+def paper_starts(n: int, c: float = 0.0, steps: int = 128):
+    """An n x n grid of Fig. 3's domain at section 4's parameters, with the packed tables (s6,
+    ``steps`` per period), model and fate rule, and a function giving fresh state arrays."""
+    from pullin import Params
+    from pullin.fates import fate_rule, initial_fates
+    from pullin.integrate.schemes import tables
+
+    p = Params(**CASE, c=c)
+    X, V = fig3_grid(n)
+    rule = fate_rule(p)
+
+    def start():
+        x, v = X.ravel().copy(), V.ravel().copy()
+        fate = initial_fates(x, v, rule)
+        return [x, v, np.abs(np.minimum(x, 1.0)), fate, np.zeros(x.size, dtype=np.int64)]
+
+    return tables(p, steps).packed(), (p.alpha, p.cubic), rule.packed(), start
+
+
+def same_bits(ref, got) -> bool:
+    """x, v, amp, fate, when equal bit for bit (floats compared as their int64 bits)."""
+    bits = [a.view(np.int64) if a.dtype == np.float64 else a for a in (*ref, *got)]
+    return all(np.array_equal(a, b) for a, b in zip(bits[:5], bits[5:], strict=True))
+
+
+def check_rounded_source() -> None:
+    """The GPU arithmetic compiled on the CPU, no simulator: ``_rounded_ops`` (every + - * /
+    of the device code a libdevice dadd_rn, dmul_rn or ddiv_rn, here IEEE +, *, / under
+    numba.njit), force and fate_code rebuilt from ``device_source`` on those operations, and
+    ``build``'s per-thread ``run`` taken from cuda.py's own source, all numba-compiled; over
+    8 x 8 starts of Fig. 3's domain, 50 periods, N = 128, c = 0: the CPU kernel's states,
+    amplitudes, fates and label steps, bit for bit. A multiply one ulp off (dmul_rn rounding
+    up) changes them: the comparison sees the operations."""
+    import ast
+    import inspect
+    import textwrap
+
+    from numba import njit
+    from numba.cuda import libdevice
+
+    from pullin.fates import fate_code
+    from pullin.integrate import _cuda as gpu
+    from pullin.integrate._kernels import TILE, ensemble_kernel
+    from pullin.model import force
+
+    tree = ast.parse(textwrap.dedent(inspect.getsource(gpu.build)))
+    (run_def,) = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == "run"]
+    tab, model, rule, start = paper_starts(8)
+    ref = start()
+    active = np.flatnonzero(ref[3] == 0)
+    ensemble_kernel(*ref, active, 50, 0, 128, tab, model, rule, TILE, np.empty((0, 1, 2)))
+    assert 10 <= (ref[3] == 0).sum() <= 54, "want both bounded and pulled-in starts"
+    k0w, k0V2, kw, kV2, dg, de, _ = tab
+    par = np.array([k0w, k0V2, *model, *rule])
+
+    def gpu_run():
+        ops = gpu._rounded_ops(njit)
+        namespace = {"np": np, "add": ops["_add"], "mul": ops["_mul"]}
+        namespace["force_d"] = gpu.device_function(force, ops, njit)
+        namespace["fate_d"] = gpu.device_function(fate_code, ops, njit)
+        exec(compile(ast.Module([run_def], []), "<cuda.build: run>", "exec"), namespace)
+        run = njit(namespace["run"])
+        got = start()
+        for i in active:
+            run(i, *got, 50, 0, 128, par, kw, kV2, dg, de)
+        return got
+
+    ieee_libdevice(njit)
+    assert same_bits(ref, gpu_run())
+    libdevice.dmul_rn = njit(lambda a, b: np.nextafter(a * b, np.inf))
+    assert not same_bits(ref, gpu_run())
+
+
+def check_rounded_kernels() -> None:
+    """``build``'s GPU branch in the simulator: the device functions cuda.jit(device=True) ones
+    and the operations ``_rounded_ops``' (libdevice's, here IEEE +, *, / in Python), as on a
+    GPU; both kernels (tables in shared and in global memory) against the CPU kernel over
+    3 x 3 starts, 5 periods, N = 32 (the simulator takes ~40 ms a start-period): bit for bit."""
+    from pullin.integrate import _cuda as gpu
+    from pullin.integrate._kernels import TILE, ensemble_kernel
+
+    ieee_libdevice(lambda f: f)
+    gpu.simulated = lambda: False  # build as for a GPU
+    built = gpu.build()
+    gpu._kernels = lambda: built
+    tab, model, rule, start = paper_starts(3, steps=32)
+    for name, options in (("shared", {}), ("global", {"shared_bytes": 0})):
+        ref = start()
+        active = np.flatnonzero(ref[3] == 0)
+        ensemble_kernel(*ref, active, 5, 0, 32, tab, model, rule, TILE, np.empty((0, 1, 2)))
+        got = start()
+        gpu.cuda_ensemble(*got, active, 5, 0, 32, tab, model, rule, **options)
+        assert same_bits(ref, got), name
+        assert set(ref[3].tolist()) == {0, 1}  # bounded and pulled-in starts
+
+
 def errors(call) -> tuple[str, str]:
     try:
         call()
@@ -173,7 +284,7 @@ def check_bad_input() -> None:
     """Bad input gives the same errors on both backends; what only the GPU refuses (record,
     bad arrays) is a clear ValueError."""
     from pullin import AttractorMapper, Params, scan, section_orbits
-    from pullin.integrate import cuda as gpu
+    from pullin.integrate import _cuda as gpu
     from pullin.integrate.ensemble import run_ensemble
     from pullin.integrate.schemes import MAX_STEP, tables
 
@@ -262,8 +373,8 @@ def check_no_gpu() -> None:
     if cuda.is_available():
         print("a GPU is present: nothing to check")
         sys.exit(SKIP)
-    from pullin.integrate.cuda import NO_GPU
-    from pullin.integrate.ensemble import CudaUnavailable
+    from pullin.errors import CudaUnavailable
+    from pullin.integrate._cuda import NO_GPU
 
     for call in (
         lambda: scan(p, 0.1, 0.0, 2, backend="cuda"),
@@ -283,7 +394,7 @@ def check_ptx() -> None:
     and their PTX holds no fused multiply-add, only explicitly rounded operations."""
     from numba import cuda
 
-    from pullin.integrate import cuda as gpu
+    from pullin.integrate import _cuda as gpu
 
     if not cuda.is_available():  # no driver: compile only, for the compute capability asked
         import numba.cuda.dispatcher as dispatcher
@@ -315,6 +426,8 @@ CHECKS = {
     "mapper": check_mapper,
     "no_gpu": check_no_gpu,
     "ptx": check_ptx,
+    "rounded_source": check_rounded_source,
+    "rounded_kernels": check_rounded_kernels,
 }
 
 if __name__ == "__main__":

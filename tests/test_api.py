@@ -2,6 +2,7 @@
 numpydoc Parameters and Returns sections and type annotations, and the package ships
 py.typed; the errors a user can catch are few (OrbitNotFound and ValueError subclasses)."""
 
+import ast
 import inspect
 from pathlib import Path
 
@@ -51,3 +52,61 @@ def test_the_errors_a_user_can_catch():
     from pullin.paper.notebook import ParameterError, PremiseError
 
     assert issubclass(ParameterError, ValueError) and issubclass(PremiseError, ParameterError)
+
+
+def _imports_of_the_package(src: Path) -> dict[str, set[str]]:
+    """Module -> the package modules it imports (every import statement, lazy ones inside
+    functions too; a relative import resolved against its package; a name that is a submodule
+    counts as that submodule)."""
+    modules = {}
+    for path in src.rglob("*.py"):
+        parts = ("pullin", *path.relative_to(src).with_suffix("").parts)
+        modules[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    graph: dict[str, set[str]] = {}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        targets = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                targets |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    anchor = package.split(".")[: len(package.split(".")) - node.level + 1]
+                    base = ".".join([*anchor, *([node.module] if node.module else [])])
+                for alias in node.names:
+                    targets.add(
+                        f"{base}.{alias.name}" if f"{base}.{alias.name}" in modules else base
+                    )
+        graph[name] = {t for t in targets if t in modules and t != name}
+    return graph
+
+
+def test_the_package_has_no_import_cycle():
+    """Lower layers never import upper ones: the module graph (lazy imports included) has no
+    cycle, so e.g. ``pullin.integrate`` imports neither ``pullin.chaos`` nor ``pullin.orbits``
+    (issue 24's loop integrate.ensemble -> chaos.early -> integrate.ensemble)."""
+    graph = _imports_of_the_package(Path(pullin.__file__).parent)
+    assert graph["pullin.chaos.early"] >= {"pullin.integrate.ensemble"}  # the graph is read
+    index, low, stack, cycles = {}, {}, [], []
+
+    def visit(v):  # Tarjan's strongly connected components
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while (w := stack.pop()) != v:
+                component.append(w)
+            if component:
+                cycles.append(sorted([v, *component]))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    assert not cycles, f"import cycles: {cycles}"

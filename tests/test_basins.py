@@ -1,11 +1,16 @@
 """The basin mapper: capture ellipses that map into themselves, labels against long plain
-integration, discovery of unknown attractors, and the discretisation carried through."""
+integration, disjoint capture regions, discovery of unknown attractors, and the discretisation
+carried through."""
+
+import dataclasses
+import math
 
 import numpy as np
 import pytest
 
 from pullin import AttractorMapper, Params, attractor, find_orbit, stroboscopic_map
-from pullin.basins import discover, find_attractors
+from pullin.basins import check_disjoint, discover, find_attractors
+from pullin.basins.capture import ellipse_gap
 from pullin.basins.mapper import _free_name
 
 
@@ -57,6 +62,68 @@ def test_outer_regions_lead_into_the_inner_ellipses(fig7):
                 axis=0,
             )
             assert np.all(inner <= 0.5 * a.radius)
+
+
+def _sampled_gap(c1, A1, R1, c2, A2, R2, n=4000) -> float:
+    """The same minimum as ``ellipse_gap``, by brute force: |A2 (z - c2)| / R2 over n points
+    of the first ellipse's boundary, then n more around the best of them (+-2 spacings), or 0
+    if the second ellipse's centre lies inside the first (the objective is convex, so its
+    minimum over the disc is there or on the boundary)."""
+    if math.hypot(*(A1 @ (c2 - c1))) <= R1:
+        return 0.0
+
+    def value(t):
+        z = c1 + R1 * np.column_stack([np.cos(t), np.sin(t)]) @ np.linalg.inv(A1).T
+        return np.hypot(*((z - c2) @ A2.T).T) / R2
+
+    step = 2 * math.pi / n
+    best = step * np.argmin(value(step * np.arange(n)))
+    return float(np.min(value(best + np.linspace(-2 * step, 2 * step, n))))
+
+
+def test_ellipse_gap_against_brute_force_and_circles():
+    """The secular-equation minimum against dense boundary sampling on random ellipse pairs
+    (axis ratios up to 25; after the refinement the sampled minimum exceeds the true one by at
+    most (pi / n^2)^2 / 2 times the objective's second derivative along the boundary, at most
+    |M| + |M|^2 / gap for the image ellipse's largest semi-axis |M|: below 1e-9 (1 + |M|)^2
+    here), and exactly for circles, where the gap is (|c1 - c2| - R1) / R2."""
+    rng = np.random.default_rng(3)
+
+    def shape():
+        rot = [np.linalg.qr(rng.normal(size=(2, 2)))[0] for _ in range(2)]
+        return rot[0] @ np.diag(rng.uniform(0.2, 5.0, 2)) @ rot[1]
+
+    met = 0
+    for _ in range(300):
+        A1, A2 = shape(), shape()
+        c1, c2 = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+        R1, R2 = rng.uniform(0.05, 1.0, 2)
+        got = ellipse_gap(c1, A1, R1, c2, A2, R2)
+        ref = _sampled_gap(c1, A1, R1, c2, A2, R2)
+        size = np.linalg.norm(A2 @ np.linalg.inv(A1), 2) * R1 / R2
+        assert got <= ref + 1e-12 and ref - got <= 1e-9 * (1 + size) ** 2
+        met += got <= 1.0
+    assert 30 < met < 270  # both outcomes exercised
+    for dist, R1, R2 in ((1.0, 0.3, 0.5), (1.0, 0.6, 0.5), (0.2, 0.3, 0.5), (2.0, 0.5, 1.5)):
+        got = ellipse_gap([0.0, 0.0], np.eye(2), R1, [dist, 0.0], np.eye(2), R2)
+        assert got == pytest.approx(max(0.0, (dist - R1) / R2), abs=1e-12)
+
+
+def test_capture_regions_of_different_attractors_are_disjoint(fig7):
+    """Fig. 7's T and 3T outer regions do not meet (a sampled check agrees); an outer region
+    grown over the other attractor's points is refused before any labelling."""
+    p, T, three = fig7
+    check_disjoint([T, three])
+    for a, b in ((T, three), (three, T)):
+        for ca, ia in zip(a.centres, a.inverse, strict=True):
+            for cb, ib in zip(b.centres, b.inverse, strict=True):
+                assert _sampled_gap(ca, ia, a.outer_radius, cb, ib, b.outer_radius) > 1.0
+    grown = dataclasses.replace(T, outer_radius=1.0)
+    with pytest.raises(ValueError, match=r"capture regions of T \(point 0\) and 3T .* overlap"):
+        check_disjoint([grown, three])
+    X, V = np.meshgrid(np.linspace(-0.1, 0.1, 3), np.linspace(-0.1, 0.1, 3))
+    with pytest.raises(ValueError, match="overlap"):
+        AttractorMapper(p, 10, attractors=[grown, three], discover=0).basins_of_attraction(X, V)
 
 
 def test_labels_agree_with_long_plain_integration(fig7):

@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pytest
 
-from pullin import Params, _deps, scan
+from pullin import Params, _deps, scan  # _deps (private): the import closure a key hashes
 from pullin.cache import (
     cache_key,
     cache_path,
@@ -66,10 +66,10 @@ def test_the_key_covers_exactly_the_modules_a_result_depends_on():
     files = {
         p.relative_to(_deps.PACKAGE_DIR).as_posix() for p in _deps.closure(["pullin.integrate"])
     }
-    assert {"integrate/kernels.py", "integrate/schemes.py", "fates.py", "model.py"} <= files
+    assert {"integrate/_kernels.py", "integrate/schemes.py", "fates.py", "model.py"} <= files
     assert not any(f.startswith(("widgets/", "paper/", "basins/")) for f in files)
     basins = {p.relative_to(_deps.PACKAGE_DIR).as_posix() for p in _deps.closure(["pullin.basins"])}
-    assert {"basins/mapper.py", "basins/capture.py", "integrate/kernels.py"} <= basins
+    assert {"basins/mapper.py", "basins/capture.py", "integrate/_kernels.py"} <= basins
 
 
 def test_an_edit_of_a_dependency_invalidates_and_an_edit_elsewhere_does_not(tmp_path, monkeypatch):

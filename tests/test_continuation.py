@@ -3,12 +3,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from pullin import Params
 from pullin.integrate import map_jacobian, stroboscopic_map
 from pullin.orbits import (
     OrbitKind,
     OrbitNotFound,
+    central_orbit,
     confirm_fold,
     continue_orbit,
     critical_damping,
@@ -18,9 +21,11 @@ from pullin.orbits import (
     follow,
     locate_fold,
     procedure_damping,
+    step_converged,
     symmetric_orbits,
 )
 from pullin.paper.pins import TOLERANCES
+from pullin.reference import dop853_sections, rhs
 
 
 @pytest.fixture(scope="module")
@@ -120,8 +125,9 @@ def test_procedure_stops_before_the_fold(omega13, fold3):
 @pytest.mark.parametrize("N", [128, 64])
 def test_fold_curve_follows_the_fold_in_omega_at_its_own_steps(omega13, N):
     """The 3T fold followed in omega from 1.3 (at the fold's steps per period, 64 as well as
-    128): c* falls towards 0 as omega approaches the 3T orbit's end at 1.3796, every point is a
-    fold (P^3(z) = z, a multiplier 1) at the steps it was found with."""
+    128): c* falls towards 0 as omega approaches the 3T family's fold at c = 0 (omega =
+    1.37974), every point is a fold (P^3(z) = z, a multiplier 1) at the steps it was found
+    with."""
     start = critical_damping(omega13, 3, (-0.23, 0.0), steps_per_period=N)
     curve = fold_curve(start, 1.36, step=0.02)
     omegas, folds = curve.omegas, curve.folds
@@ -138,7 +144,7 @@ def test_fold_curve_records_lattice_points_whatever_the_last_bits_of_its_start(f
     """The omegas of fold_curve are 1.3 + j step / 2^m, computed from j (no regrowth after a
     refinement), the same for a start moved in its last bits (point by 1e-12, c* by 1e-12
     relative), and the curve ends at the first point of the finest lattice that fails: here
-    1.38, past the 3T orbit's end at 1.3796, after 1.32, 1.34, 1.36, 1.37 and 1.375."""
+    1.38, past the 3T family's fold at 1.37974, after 1.32, 1.34, 1.36, 1.37 and 1.375."""
     curve = fold_curve(fold3, 1.38, step=0.02, refinements=2)
     omegas = curve.omegas
     j = np.rint((omegas - 1.3) / (0.02 / 4)).astype(int)
@@ -175,13 +181,122 @@ def test_the_4T_fold_curve_has_the_same_rows_for_a_start_moved_in_its_last_bits(
         assert_allclose(again.c_fold, curve.c_fold, rtol=TOLERANCES["fold"].tolerance)
 
 
-def test_continuation_in_omega_ends_where_the_3T_orbit_meets_the_T_orbit():
+def _half_return(x: float, omega: float) -> tuple[float, float]:
+    """DOP853 (rtol 1e-12): v(3T/2) and dv(3T/2)/dx from (x, 0) at t = 0, c = 0. V is even
+    about t = 0 and t = 3T/2, so the orbit through (x, 0) is a symmetric 3T (or T) orbit
+    exactly where v(3T/2) = 0."""
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=omega)
+    y0 = np.array([x, 0.0, 1.0, 0.0, 0.0, 1.0])
+    sol = solve_ivp(rhs(p), (0, 1.5 * p.period), y0, "DOP853", rtol=1e-12, atol=1e-14)
+    return float(sol.y[1, -1]), float(sol.y[4, -1])
+
+
+def test_the_3T_family_ends_at_a_fold_away_from_the_T_orbit():
+    """The conservative 3T orbit continued in omega turns at its fold, where the elliptic and
+    the hyperbolic 3T orbits meet, 0.018 from the central T orbit: not at the T orbit's 1:3
+    resonance (omega = 1.37958), which solves the fold system too and which locate_fold
+    deflates. Checked independently by DOP853 on g(x) = v(3T/2; x, 0): 1e-8 below the
+    located fold omega, g has two zeros near the fold point (two distinct symmetric 3T
+    orbits, one elliptic, one hyperbolic); 1e-8 above, g < 0 on [x_f - 0.01, x_f + 0.008]
+    (its maximum there, where g' = 0, is negative; g' changes sign once on that interval,
+    sampled at 19 points). The stated tolerance 1e-8 on the fold omega: there g(x_f) =
+    +-7e-10, 700 times DOP853's error; the DOP853 fold (g = g' = 0) is 1.37974048543,
+    5e-13 from the located one at N = 128 (AUTO-07p: 1.3797405)."""
     p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3)
     elliptic = next(o for o in symmetric_orbits(p, 3) if o.stable)
     branch = continue_orbit(elliptic, "omega", 1.45, max_step=0.05, bounds=(1.29, 1.45))
-    assert branch.folds and branch.folds[0].value == pytest.approx(1.3795783, abs=1e-5)
     kinds = [k.name for k in branch.kinds]
     assert kinds[0] == "ELLIPTIC" and "HYPERBOLIC" in kinds
+    (fold,) = branch.folds
+    assert fold.residual < 1e-10
+    x_f = fold.point[0]
+    centre = central_orbit(fold.params)
+    assert np.hypot(*(fold.point - centre.points[0])) > 0.015  # 0.0179
+    assert abs(fold.point[1]) < 1e-9  # on the symmetry line
+    m = map_jacobian(fold.params, *fold.point, 3)
+    assert np.sort(np.linalg.eigvals(m.jacobian).real) == pytest.approx([1, 1], abs=1e-4)
+
+    below, above = fold.value - 1e-8, fold.value + 1e-8
+    top = brentq(lambda x: _half_return(x, below)[1], x_f - 1e-3, x_f + 1e-3, xtol=1e-13)
+    assert _half_return(top, below)[0] > 0
+    assert _half_return(x_f - 1e-3, below)[0] < 0 and _half_return(x_f + 1e-3, below)[0] < 0
+    roots = [
+        brentq(lambda x: _half_return(x, below)[0], a, b, xtol=1e-15)
+        for a, b in ((x_f - 1e-3, top), (top, x_f + 1e-3))
+    ]
+    assert roots[1] - roots[0] > 1e-4  # 2.5e-4
+    traces = []
+    for x in roots:
+        pts, jac = dop853_sections(p.replace(omega=below), x, 0.0, 3, jacobian=True)
+        assert np.hypot(*(pts[3] - pts[0])) < 1e-9  # a 3T orbit
+        assert np.hypot(*(pts[1] - pts[0])) > 0.02  # not the T orbit
+        traces.append(np.trace(jac))
+    assert min(traces) < 2 < max(traces)  # one elliptic, one hyperbolic
+
+    xs = x_f + np.linspace(-0.01, 0.008, 19)
+    slopes = np.array([_half_return(x, above)[1] for x in xs])
+    assert np.count_nonzero(np.diff(np.sign(slopes))) == 1
+    top = brentq(lambda x: _half_return(x, above)[1], xs[0], xs[-1], xtol=1e-13)
+    assert max(_half_return(x, above)[0] for x in (xs[0], top, xs[-1])) < 0
+
+
+def test_locate_fold_deflates_the_T_orbit_at_its_1_3_resonance():
+    """At omega_r = 1.37958 the T orbit has tr DP = -1, so DP^3 = I: it solves {P^3(z) = z,
+    det(DP^3 - I) = 0}. Started where the branch's fold was detected (on the hyperbolic 3T
+    orbit beyond the T point), undeflated Newton converged to it; locate_fold finds the 3T
+    fold instead."""
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3795)
+
+    def rotation_minus_a_third(omega):
+        return central_orbit(p.replace(omega=omega)).rotation - 1 / 3
+
+    omega_r = brentq(rotation_minus_a_third, 1.379, 1.3797, xtol=1e-13)
+    centre = central_orbit(p.replace(omega=omega_r))
+    assert np.trace(centre.monodromy) == pytest.approx(-1, abs=1e-9)
+    m = map_jacobian(centre.params, *centre.points[0], 3)
+    assert np.hypot(*(m.image - centre.points[0])) < 1e-12
+    assert abs(np.linalg.det(m.jacobian - np.eye(2))) < 1e-8
+    fold = locate_fold(p, 3, "omega", (0.0463, 0.0), 1.37939)
+    assert fold.value > omega_r + 1e-4
+    assert np.hypot(*(fold.point - centre.points[0])) > 0.015
+
+
+def _dop853_fold_in_c(params: Params, n: int, point, c: float) -> tuple[float, float]:
+    """The fold in c by DOP853 (rtol 1e-12; DP^n from the variational equations): chord
+    Newton on G = (P^n(z) - z, det(DP^n - I)) in (x, v, c), its Jacobian by central
+    differences once. Returns (c*, |G|)."""
+
+    def G(y):
+        pts, jac = dop853_sections(params.replace(c=y[2]), y[0], y[1], n, jacobian=True)
+        return np.array([*(pts[-1] - y[:2]), np.linalg.det(jac - np.eye(2))])
+
+    y = np.array([*point, c])
+    steps = np.diag([1e-6, 1e-6, 1e-4 * c])
+    D = np.column_stack([(G(y + e) - G(y - e)) / (2 * e.sum()) for e in steps])
+    for _ in range(8):
+        dy = np.linalg.solve(D, -G(y))
+        y = y + dy
+        if abs(dy[2]) < 1e-7 * c and np.abs(dy[:2]).max() < 1e-7:
+            break
+    return float(y[2]), float(np.linalg.norm(G(y)))
+
+
+@pytest.mark.parametrize(("n", "x0"), [(3, -0.354), (4, -0.0902), (7, -0.2194)])
+def test_the_published_fold_damping_agrees_with_dop853_within_its_error(n, x0):
+    """c* as published in notebook 06 (the fold at 2N = 256, ``step_converged``) lies within
+    its step-error estimate |c(N) - c(2N)| of the fold of the same system found by DOP853
+    (rtol 1e-12): measured 6.6e-9 (3T), 9.9e-7 (4T) and 6.2e-6 (7T) relative, against
+    estimates of 6.8e-8, 1.3e-5 and 8.9e-5; the 4N fold lies within it too, and c(N) is
+    farther from DOP853 than c(2N)."""
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.21)
+    orbit = find_orbit(p, n, (x0, 0.0))
+    assert orbit.stable
+    fold = step_converged(critical_damping(p, n, orbit.points[0]))
+    assert [f.steps_per_period for f in fold.folds] == [128, 256, 512]
+    c_ref, residual = _dop853_fold_in_c(p, n, fold.folds[1].point, fold.value)
+    assert residual < 1e-10
+    assert abs(fold.value - c_ref) <= fold.error and fold.holds
+    assert abs(fold.folds[0].value - c_ref) > abs(fold.value - c_ref)
 
 
 def test_follow_moves_an_orbit_to_a_small_damping(omega13):
@@ -203,14 +318,15 @@ def test_confirm_fold_by_simulation(omega13, fold3):
 
 
 def test_a_row_of_the_damping_table(omega13):
-    """damping_threshold on a coarse grid (ratio 1.25): the fold, the fold at 2N within 1e-5,
-    the branch back to c = 0 on the hyperbolic partner, the procedure's threshold at or below
-    the fold (one grid step), the finite-horizon and strict readings no later, and the fold
-    confirmed."""
+    """damping_threshold on a coarse grid (ratio 1.25): the fold, the published c* (at 2N)
+    within 1e-5 of it and the 4N fold within the step-error estimate, the branch back to c = 0
+    on the hyperbolic partner, the procedure's threshold at or below the fold (one grid step),
+    the finite-horizon and strict readings no later, and the fold confirmed."""
     elliptic = find_orbit(omega13, 3, (-0.23, 0.0))
     row = damping_threshold(elliptic, ratio=1.25, start=0.3, max_periods=20_000, margin=0.05)
     assert row.fold.value == pytest.approx(7.88964857e-3, rel=1e-8)
-    assert abs(row.fold_fine.value / row.fold.value - 1) < 1e-5
+    assert row.steps.folds[0] is row.fold and row.steps.value == row.steps.folds[1].value
+    assert row.steps.error / row.steps.value < 1e-5 and row.steps.holds
     assert row.partner.kind is OrbitKind.HYPERBOLIC
     assert row.procedure.threshold <= row.fold.value * 1.25
     assert row.finite.threshold <= row.procedure.threshold

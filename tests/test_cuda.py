@@ -1,7 +1,13 @@
-"""backend="cuda" (pullin.integrate.cuda) in numba's CUDA simulator: the GPU kernel's fates,
+"""backend="cuda" (pullin.integrate._cuda) in numba's CUDA simulator: the GPU kernel's fates,
 exit periods, states and amplitudes equal the CPU kernel's; the same errors for bad input; the
-basin mapper's labels equal; one clear error without a GPU; and, where the CUDA toolkit is
-installed, PTX without fused multiply-adds.
+basin mapper's labels equal; one clear error without a GPU; the GPU build's rounded
+operations (libdevice dadd_rn, dmul_rn, ddiv_rn as IEEE +, *, /) compiled on the CPU and in
+the simulator, against the CPU kernel; and, where the CUDA toolkit is installed, PTX without
+fused multiply-adds.
+
+Not checked here: NVVM's compile of the kernels (the PTX test, skipped without the CUDA
+toolkit wheels of pullin's gpu extra, which the lock leaves out); and, on a GPU only, that the
+compiled intrinsics round as IEEE operations, and a device run bit for bit.
 
 The simulator is chosen when numba.cuda is first imported, from NUMBA_ENABLE_CUDASIM, so each
 check runs in a fresh interpreter (tests/cuda_sim.py) with warnings as errors, as here."""
@@ -73,6 +79,21 @@ def test_without_a_gpu_one_clear_error():
     """No GPU, no simulator: scan and the mapper raise one CudaUnavailable that says so and how
     to go on; a CPU scan never imports numba.cuda."""
     run_check("no_gpu", simulator=False)
+
+
+def test_the_gpu_arithmetic_compiled_on_the_cpu_is_the_cpu_kernel():
+    """The rounded operations the GPU build uses, which the simulator's plain-Python build
+    never runs: ``_rounded_ops`` with libdevice's dadd_rn, dmul_rn, ddiv_rn mapped to IEEE
+    +, *, /, the device functions rebuilt on them and ``build``'s per-thread ``run``, all
+    compiled by numba.njit on the CPU: 64 starts of Fig. 3's domain over 50 periods (N = 128,
+    c = 0) equal the CPU kernel bit for bit, and a multiply one ulp off does not."""
+    run_check("rounded_source", simulator=False)
+
+
+def test_the_gpu_build_in_the_simulator_is_the_cpu_kernel():
+    """``build`` as for a GPU (device functions cuda.jit(device=True), ``_rounded_ops``) in the
+    simulator, tables in shared and in global memory: the CPU kernel, bit for bit."""
+    run_check("rounded_kernels")
 
 
 def test_ptx_has_no_fused_multiply_add():

@@ -3,13 +3,16 @@ the plate (or to -1e3), over the whole range where the labels are used; labels a
 the step; the amplitude of a pull-in is capped at the plate."""
 
 import math
+from decimal import Decimal, localcontext
 
 import numpy as np
 import pytest
 from scipy.optimize import brentq
 
 from pullin import Fate, Params, fate_rule, scan
-from pullin.fates import VELOCITY_PULL_IN_X, initial_fates
+
+# _equilibria (private) is tested directly: the trap's proof rests on its roots
+from pullin.fates import ROOT_SEPARATION, VELOCITY_PULL_IN_X, _equilibria, initial_fates
 from pullin.model import restoring_force
 from pullin.reference import dop853_fate
 
@@ -199,3 +202,153 @@ def test_rule_descriptions_and_overrides(paper):
     assert fate_rule(paper, pull_in_x=0.99).restoring_max == pytest.approx(0.5, rel=1e-6)
     with pytest.raises(TypeError, match=r"pullin\.Params"):
         fate_rule((0.5, 0.01))
+
+
+def _decimal_g(alpha, cubic, V2):
+    """h(x)(1 - x)^2 - V2 in 50-digit decimal arithmetic, in the factored form, from the exact
+    values of the float parameters: independent of np.roots, of Newton and of the rational
+    arithmetic in pullin.fates."""
+    a, k, w = Decimal(alpha), Decimal(cubic), Decimal(V2)
+    return lambda x: (x - a * x * abs(x) + k * x**3) * (1 - x) ** 2 - w
+
+
+def _bisect(g, lo, hi):
+    """The root of g in the sign-change bracket [lo, hi] to 2^-200 of its width (50 digits)."""
+    with localcontext(prec=50):
+        lo, hi = Decimal(lo), Decimal(hi)
+        g_lo = g(lo)
+        assert g_lo * g(hi) < 0
+        for _ in range(200):
+            mid = (lo + hi) / 2
+            if (g(mid) < 0) == (g_lo < 0):
+                lo = mid
+            else:
+                hi = mid
+        return (lo + hi) / 2
+
+
+def _root_tolerance(alpha, cubic, V2, r):
+    """How well float64 can place a root r of the force F = -h(x) + V2/(1 - x)^2 (the function
+    _equilibria's Newton steps use): the rounding of F's terms, 8 u (|x| + alpha x^2 + |cubic|
+    |x|^3 + V2/(1 - x)^2) (a few operations each, 8 generous), over the slope |F'(r)| (in 50
+    digits), plus one rounding of r itself."""
+    u = np.finfo(float).eps / 2
+    with localcontext(prec=50):
+        a, k, w = Decimal(alpha), Decimal(cubic), Decimal(V2)
+        slope = -(1 - 2 * a * abs(r) + 3 * k * r * r) + 2 * w / (1 - r) ** 3
+        terms = abs(r) + a * r * r + abs(k * r**3) + w / (1 - r) ** 2
+        return float(8 * Decimal(u) * terms / abs(slope)) + 2 * u * abs(float(r))
+
+
+def _double_root(alpha):
+    """x_1 and A = h(x_1)(1 - x_1)^2 for h = x - alpha x^2: d/dx h(1 - x)^2 = (1 - x)(4 alpha
+    x^2 - (3 + 2 alpha) x + 1) on [0, 1], so h(1 - x)^2 rises from 0 to A at x_1, the smaller
+    root of the quadratic (1/3 at alpha = 0), and falls to 0 at b = min(1, 1/alpha), the other
+    root lying at or beyond b (asserted); h < 0 on (b, 1). Returns (x_1, A, b)."""
+    if alpha == 0:
+        x1, x2, b = 1 / 3, math.inf, 1.0
+    else:
+        mu = math.sqrt(4 * alpha**2 - 4 * alpha + 9)
+        x1, x2 = (3 + 2 * alpha - mu) / (8 * alpha), (3 + 2 * alpha + mu) / (8 * alpha)
+        b = min(1.0, 1 / alpha)
+    assert x2 >= b
+    return x1, x1 * (1 - alpha * x1) * (1 - x1) ** 2, b
+
+
+@pytest.mark.parametrize("eps", [1e-6, 1e-10, 1e-12, 1e-14, -1e-10, -1e-6])
+@pytest.mark.parametrize("alpha", [0.0, 0.5, 2.0])
+def test_near_double_roots_never_label_an_equilibrium(alpha, eps):
+    """V constant with V^2 = A -+ eps, A the double-root value of h(x)(1 - x)^2 = V^2 (a fold
+    of the equilibria): for eps > 0 the stable equilibrium x_e and the saddle x_s lie 2
+    sqrt(eps / A_2) apart (A_2 = |P''|/2 at x_1: 1 at alpha = 0 and 0.5, 1.69 at alpha = 2),
+    for eps < 0 there is none in [0, 1). Both, found by 50-digit bisection on the brackets of
+    ``_double_root``, are never labelled at t = 0; a trap sits above the largest root, with
+    the equation's force positive there (checked in 50 digits at x_p and, by the root count,
+    above it); pairs farther apart than 2 ROOT_SEPARATION get the trap, pairs closer than
+    ROOT_SEPARATION / 2 are refused (the velocity certificate). _equilibria's roots (private:
+    the roots are no part of the API) match the bisection within ``_root_tolerance``; the
+    escape root (alpha > 0, one root left of -1/alpha, where h(x)(1 - x)^2 decreases from +inf
+    to 0) too, and its saddle is not labelled ESCAPED."""
+    x1, A, b = _double_root(alpha)
+    p = Params(alpha=alpha, Vd=math.sqrt(A - eps), f=0.0, omega=1.0, c=0.1)
+    V2 = p.V_min**2
+    g = _decimal_g(alpha, 0.0, V2)
+    assert g(Decimal(0)) < 0 and g(Decimal(b)) < 0
+    if eps > 0:
+        assert g(Decimal(x1)) > 0
+        exact = [_bisect(g, 0.0, x1), _bisect(g, x1, b)]
+    else:
+        assert g(Decimal(x1)) < 0  # the maximum on [0, b) is negative: no root in [0, 1)
+        exact = []
+    got = _equilibria(alpha, 0.0, V2, 1)
+    rule = fate_rule(p)
+    if got is not None:
+        assert len(got) == len(exact)
+        for r, e in zip(got, exact, strict=True):
+            assert abs(Decimal(r) - e) <= _root_tolerance(alpha, 0.0, V2, e)
+    if exact:
+        x_e, x_s = (float(e) for e in exact)
+        fates = initial_fates(np.array([x_e, x_s]), np.zeros(2), rule)
+        assert list(fates) == [Fate.BOUNDED, Fate.BOUNDED]
+        separation = x_s - x_e
+        if separation > 2 * ROOT_SEPARATION:
+            assert rule.proof == "trap"
+        if separation < ROOT_SEPARATION / 2:
+            assert got is None and rule.proof == "velocity"
+    if rule.proof == "trap":
+        assert rule.pull_in_x > max(exact, default=Decimal(0))
+        assert g(Decimal(rule.pull_in_x)) < 0
+    if alpha > 0:
+        ge = _decimal_g(alpha, 0.0, p.V_max**2)
+        far = -1 / alpha - 1.0
+        while ge(Decimal(far)) <= 0:
+            far *= 2
+        root = _bisect(ge, far, -1 / alpha)
+        (r,) = _equilibria(alpha, 0.0, p.V_max**2, -1)
+        assert abs(Decimal(r) - root) <= _root_tolerance(alpha, 0.0, p.V_max**2, root)
+        assert rule.escape_x < root
+        assert initial_fates(np.array([float(root)]), np.zeros(1), rule)[0] == Fate.BOUNDED
+
+
+def test_the_equilibrium_of_issue_24_is_not_labelled_pull_in():
+    """Params(0, sqrt(4/27 - 1e-10), 0, 1, 0.1): x(1 - x)^2 = V^2 has the closed-form roots
+    x_k = 2/3 + 2/3 cos(theta/3 - 2 pi k/3), cos theta = 27 V^2/2 - 1 (Cardano, trigonometric
+    form); x_e = x_2 ~ 1/3 - 1e-5 is stable (c > 0). The grid search had put the trap at 0.01 and
+    labelled x_e PULL_IN at t = 0; now the trap lies above the saddle x_1, x_e is not labelled
+    and stays bounded over 20 periods."""
+    p = Params(alpha=0.0, Vd=math.sqrt(4 / 27 - 1e-10), f=0.0, omega=1.0, c=0.1)
+    theta = math.acos(27 * p.V_min**2 / 2 - 1)
+    x_s, x_e = (2 / 3 + 2 / 3 * math.cos(theta / 3 - 2 * math.pi * k / 3) for k in (1, 2))
+    assert x_e == pytest.approx(1 / 3 - 1e-5, abs=1e-9)  # g ~ 1e-10 - (x - 1/3)^2 near 1/3
+    rule = fate_rule(p)
+    assert rule.pull_in_x > x_s
+    assert initial_fates(np.array([x_e]), np.array([0.0]), rule)[0] == Fate.BOUNDED
+    res = scan(p, x_e, 0.0, 20)
+    assert res.fate == Fate.BOUNDED and abs(res.x - x_e) < 1e-7
+
+
+@pytest.mark.parametrize("cubic", [-0.3, 1.0])
+@pytest.mark.parametrize("alpha", [0.0, 0.5, 3.0])
+def test_equilibria_with_a_cubic_term_match_a_decimal_scan(alpha, cubic):
+    """Degree 5 (cubic != 0): _equilibria's roots (private: no part of the API) on both sides
+    against the sign changes of the 50-digit factored g on a 4000-point grid of [0, 1) and of
+    [-50, 0) (every root has |x| < 1 + max|a_i / a_5| <= 50, Cauchy's bound on the expanded
+    coefficients a_i of h(x)(1 - x)^2 - V^2, asserted), each refined by 50-digit bisection, for
+    V^2 over (0, 0.3]. A pair of roots inside one grid cell would make the counts differ: the
+    test would fail, never pass by it."""
+    for V2 in (1e-4, 0.01, 0.05, 0.1, 0.3):
+        for s in (1, -1):
+            a = [cubic, -2 * cubic - s * alpha, cubic + 2 * s * alpha + 1, -s * alpha - 2, 1, -V2]
+            assert 1 + max(abs(c / cubic) for c in a[1:]) <= 50
+        g = _decimal_g(alpha, cubic, V2)
+        for side, grid in ((1, np.linspace(0, 1, 4001)[:-1]), (-1, np.linspace(-50, 0, 4001)[:-1])):
+            values = [g(Decimal(x)) for x in grid]
+            exact = [
+                _bisect(g, grid[i], grid[i + 1])
+                for i in range(len(grid) - 1)
+                if values[i] * values[i + 1] < 0
+            ]
+            got = _equilibria(alpha, cubic, V2, side)
+            assert got is not None and len(got) == len(exact), (V2, side)
+            for r, e in zip(got, exact, strict=True):
+                assert abs(Decimal(r) - e) <= _root_tolerance(alpha, cubic, V2, e)

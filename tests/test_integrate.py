@@ -367,7 +367,7 @@ def test_recorded_sections_that_would_not_fit_in_memory_are_refused_up_front(mon
     """``record=True`` keeps every section state, (n, periods + 1, 2) floats: a horizon that
     makes them larger than the machine's memory is refused before anything is allocated, in
     one line naming periods, the memory needed and the limit."""
-    import pullin._memory as memory
+    import pullin._memory as memory  # private: the machine's limit is replaced to test the refusal
 
     assert memory.memory_limit() > 2**27
     monkeypatch.setattr(memory, "memory_limit", lambda: 16 * 2**30)

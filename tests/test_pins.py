@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 import yaml
 
-from pullin import AttractorMapper, Params, attractor, find_orbit, scan
+from pullin import AttractorMapper, Fate, Params, attractor, find_orbit, scan
 from pullin.atlas import AtlasSpec, tile
 from pullin.bounds import a_alpha, free_period, range_bound, sknw19_lambda_squared
-from pullin.chaos import classify
-from pullin.orbits import continue_orbit, locate_fold, symmetric_orbits
+from pullin.chaos import classify, scan_until_regular
+from pullin.orbits import continue_orbit, locate_fold, step_converged, symmetric_orbits
 from pullin.paper.notebook import read_table
 from pullin.paper.pins import TOLERANCES
 from pullin.pull_in import pull_in_voltage
@@ -133,21 +133,23 @@ def test_3T_orbits(omega, elliptic_x, elliptic_rotation, hyperbolic_x, hyperboli
     pin(abs(hyperbolic.multipliers[0]), hyperbolic_mu, "3T_multiplier")
 
 
-# the damping table of section 4 (notebook 06): the fold c* of each nT orbit, refined by Newton
-# from the committed fold point. The README publishes 4 significant digits; rtol 2e-4 keeps the
-# 4th digit. d128 is 7e-8 (3T, omega 1.21), 1.3e-5 (4T), 9e-5 (7T), 2.7e-4 (10T), 4e-7 (3T,
-# omega 1.3) relative.
+# the damping table of section 4 (notebook 06): c* of each nT orbit, the fold at 2N = 256 refined
+# from the fold at N found by Newton from the committed fold point (at N), and its step-error
+# estimate |c(N) - c(2N)| (column c_fold_error: 7e-8 (3T, omega 1.21), 1.3e-5 (4T), 8.9e-5 (7T),
+# 2.7e-4 (10T), 4.4e-7 (3T, omega 1.3) relative). c(2N) agrees with AUTO-07p (the issue) and
+# with DOP853 (tests/test_continuation.py, 3T to 7T) within that estimate. Each recomputed c*
+# lies within its row's own estimate, and within the pin fold_2N (3e-4, the largest).
 FOLDS = [
-    (1.21, 3, (-0.2875627053, 0.1819955955), 1.548047213e-02, "fold"),
-    (1.21, 4, (-0.08083719059, 0.04679466623), 1.041907377e-04, "fold"),
-    (1.21, 7, (-0.2118223744, 0.06429948927), 2.226939623e-05, "fold"),
-    (1.21, 10, (-0.2464900508, 0.05935049684), 9.288942934e-06, "fold_10T"),
-    (1.3, 3, (-0.1847675007, 0.1214818876), 7.88964857e-03, "fold"),
+    (1.21, 3, (-0.2875627053, 0.1819955955), 1.548047108e-02, 1.056e-09),
+    (1.21, 4, (-0.08083719059, 0.04679466623), 1.041893585e-04, 1.379e-09),
+    (1.21, 7, (-0.2118223744, 0.06429948927), 2.226741065e-05, 1.986e-09),
+    (1.21, 10, (-0.2464900508, 0.05935049684), 9.291477753e-06, 2.535e-09),
+    (1.3, 3, (-0.1847675007, 0.1214818876), 7.889652035e-03, 3.465e-09),
 ]
 
 
-@pytest.mark.parametrize(("omega", "n", "point", "c_fold", "tolerance"), FOLDS)
-def test_fold_dampings(omega, n, point, c_fold, tolerance):
+@pytest.mark.parametrize(("omega", "n", "point", "c_fold", "c_fold_error"), FOLDS)
+def test_fold_dampings(omega, n, point, c_fold, c_fold_error):
     start = (point[0] * 1.001, point[1])  # Newton from near the fold, not on it
     fold = locate_fold(
         section4(omega),
@@ -157,30 +159,36 @@ def test_fold_dampings(omega, n, point, c_fold, tolerance):
         c_fold * 1.01,
         steps_per_period=steps("06_damping_thresholds"),
     )
-    pin(fold.value, c_fold, tolerance)
-    assert fold.point == pytest.approx(point, abs=2e-4)
+    assert fold.point == pytest.approx(point, abs=1e-8)
+    stepped = step_converged(fold)
+    pin(stepped.value, c_fold, "fold_2N")
+    assert abs(stepped.value - c_fold) <= c_fold_error
+    assert stepped.error == pytest.approx(c_fold_error, rel=1e-2) and stepped.holds
 
 
 def test_fold_table_is_the_committed_one():
-    """The committed table (figures/damping_thresholds.csv) holds the pinned folds."""
+    """The committed table (figures/damping_thresholds.csv) holds the pinned folds and their
+    step-error estimates."""
     table = read_table(ROOT / "figures" / "damping_thresholds.csv")
-    for omega, n, _, c_fold, tolerance in FOLDS:
+    for omega, n, _, c_fold, c_fold_error in FOLDS:
         (row,) = [
             i
             for i in range(len(table["omega"]))
             if table["omega"][i] == omega and table["period"][i] == n
         ]
-        pin(table["c_fold"][row], c_fold, tolerance)
+        pin(table["c_fold"][row], c_fold, "fold_2N")
+        assert table["c_fold_error"][row] == pytest.approx(c_fold_error, rel=1e-2)
 
 
 def test_end_of_the_3T_orbit():
-    """Notebook 03/06: the conservative 3T orbit, continued in omega, ends at 1.37958 on the
-    central T orbit (the paper: "approximately 1.38"). The fold point is step-converged to
-    1e-6."""
+    """Notebook 03/06: the conservative 3T orbit, continued in omega, ends at its fold at
+    1.3797405 (the paper: "approximately 1.38"), where the elliptic and the hyperbolic 3T
+    orbits meet 0.018 from the central T orbit; AUTO-07p and DOP853 (tests/test_continuation.py)
+    put it there too. N = 128 -> 1024 moves it by 5e-13."""
     N = steps("06_damping_thresholds")
     start = next(o for o in symmetric_orbits(section4(1.21), 3, steps_per_period=N) if o.stable)
     branch = continue_orbit(start, "omega", 1.45, max_step=0.05, bounds=(1.2, 1.45))
-    pin(branch.folds[0].value, 1.3795783224, "orbit_end")
+    pin(branch.folds[0].value, 1.3797404854, "orbit_end")
 
 
 # --- section 4: ensembles (tolerances: labels that flip under any perturbation) -----------
@@ -192,10 +200,22 @@ def test_bounded_fraction_on_a_small_grid():
     X, V = np.meshgrid(np.linspace(-0.4, 0.55, 40), np.linspace(-0.4, 0.4, 40))
     res = scan(section4(1.3), X, V, 300, steps_per_period=steps("04_amplitudes"))
     pin(res.bounded_fraction, 0.72875, "bounded_fraction_40")
-    fast = scan(
-        section4(1.3), X, V, 300, steps_per_period=steps("04_amplitudes"), stop_regular=True
-    )
-    pin(fast.bounded_fraction, 0.72875, "bounded_fraction_40")
+
+
+def test_the_early_stop_at_the_paper_horizon_keeps_the_full_horizon_picture():
+    """Notebook 04's map is computed with ``scan_until_regular`` at 5000 periods. On a 40 x 40
+    grid at its N, against the full horizon (``scan``): most bounded starts stop, at a median
+    below 1000 periods, and yet every fate is the full horizon's and every stopped amplitude
+    within 1e-3, the validated tolerance (CALIBRATION.md section 7)."""
+    X, V = np.meshgrid(np.linspace(-0.4, 0.55, 40), np.linspace(-0.4, 0.4, 40))
+    N = steps("04_amplitudes")
+    full = scan(section4(1.3), X, V, 5000, steps_per_period=N)
+    early = scan_until_regular(section4(1.3), X, V, 5000, steps_per_period=N)
+    st = early.stopped
+    assert st.sum() > 0.6 * np.sum(full.fate == Fate.BOUNDED)
+    assert np.median(early.stop_period[st]) < 1000
+    np.testing.assert_array_equal(early.fate, full.fate)
+    assert np.abs(early.amplitude - full.amplitude)[st].max() <= 1e-3
 
 
 def test_regular_fraction_on_a_small_grid():
@@ -255,16 +275,11 @@ def test_atlas_tile(tmp_path):
 
 
 def test_the_committed_bracket_of_notebook_08():
-    """figures/chaos_fractions.csv at omega = 1.3 on the paper grid: the regular fraction (a
-    lower bound of the forever-bounded one) below the bounded fraction at every horizon, both
-    monotone in the horizon, and the values the README states."""
+    """figures/chaos_fractions.csv at omega = 1.3 on the paper grid: the regular fraction below
+    the bounded fraction at every horizon, both monotone in the horizon. (The README's values of
+    this table are checked against it by tests/test_claims.py.)"""
     t = read_table(ROOT / "figures" / "chaos_fractions.csv")
     sel = (t["omega"] == 1.3) & (t["grid"] == 500)
-    regular, bounded, horizon = t["regular"][sel], t["bounded"][sel], t["horizon"][sel]
+    regular, bounded = t["regular"][sel], t["bounded"][sel]
     assert (regular <= bounded).all() and (np.diff(bounded) <= 0).all()
     assert (np.diff(regular) >= 0).all()
-    for h, r, b in ((1000, 0.452264, 0.738736), (5000, 0.651268, 0.724056)):
-        (k,) = np.flatnonzero(horizon == h)
-        assert regular[k] == pytest.approx(r, abs=1e-12) and bounded[k] == pytest.approx(
-            b, abs=1e-12
-        )

@@ -51,8 +51,16 @@ Sections 2-3 (``pullin.bounds``, ``pullin.pull_in``)
 theorem_2_1, a_alpha, sknw19_lambda_squared, free_period, upper_amplitude_bound,
 range_bound, pull_in_sufficient_lambda, findings; pull_in_voltage, fates_from_rest
 
-The paper's tooling (notebook helpers, pipeline, plotting, benchmarks) is in ``pullin.paper``
-(extra ``[paper]``), the JupyterLab explorers in ``pullin.widgets`` (extra ``[lab]``).
+Regular and chaotic motion (``pullin.chaos``)
+=============================================
+classify             REGULAR / CHAOTIC / PULL_IN / ESCAPED / UNDECIDED per start (weighted
+                     Birkhoff digits, MEGNO), with the rotation number modulo 1
+scan_until_regular   ``scan`` that stops starts once regular (a validated box of parameters)
+
+The exceptions (``OrbitNotFound``, ``CudaUnavailable``) live in ``pullin.errors``. The paper's
+tooling (notebook helpers, pipeline, benchmarks) is in ``pullin.paper`` (extra ``[paper]``),
+the figure style and byte-stable output in ``pullin.plotting`` (extra ``[paper]``), the
+JupyterLab explorers in ``pullin.widgets`` (extra ``[lab]``).
 """
 
 from .atlas import AtlasSpec, safety_atlas

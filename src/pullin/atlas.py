@@ -1,6 +1,7 @@
 """The pull-in safety atlas: over a plane of forcing (omega, f), the safe (bounded, not pulled
 in) fraction of a grid of initial conditions and its integrity factor (at c = 0 also those of
-its regular part, bounded forever: ``pullin.chaos``), each (omega, f) a task
+its regular part, ``pullin.chaos``'s finite-time REGULAR label, calibrated at omega = 1.3 only),
+each (omega, f) a task
 run on ``dask.distributed`` (a LocalCluster by default, or an existing scheduler). Every tile's
 result is cached on disk and written atomically (``pullin.cache``), so a killed run resumes
 where it stopped: a rerun computes only the missing tiles."""

@@ -10,7 +10,10 @@ follows from the equation alone (Attractors.jl's early termination, with proofs)
     [0, 1) (Theorem 2.1's upper solution) the force -h(x) + V(t)^2/(1 - x)^2 is positive for
     every t, so {x >= x_p, v >= 0} with x_p = x_u + (1 - x_u)/100 is forward invariant and x
     reaches 1 in finite time (v' >= -c v + g(x), g > 0 growing like (1 - x)^-2). Here a = 0: the
-    velocity condition is v >= 0. No periodic solution reaches x_u, so none is cut off.
+    velocity condition is v >= 0. No periodic solution reaches x_u, so none is cut off. The
+    roots are those of a polynomial, found and proved complete by ``_equilibria``; where two of
+    them lie closer than ``ROOT_SEPARATION`` (a near-double root, which float64 cannot split)
+    the trap is refused and the velocity certificate labels PULL_IN instead.
   - ``"velocity"`` (V vanishes somewhere, as in section 4 where Vd = 0.01, f = 0.3): for x in
     [x_p, 1) the electrostatic force is >= 0, so x'' >= -a - c x' with a = max h on [x_p, 1].
     The comparison solution y'' = -a - c y' from the same state decelerates by at most a + c v,
@@ -21,7 +24,9 @@ follows from the equation alone (Attractors.jl's early termination, with proofs)
 * **ESCAPED**, ``x <= escape_x`` and ``v <= 0``: with g(x) = h(x)(1 - x)^2 - V_M^2 > 0 for all
   x <= escape_x the acceleration is negative at v = 0, so {x <= escape_x, v <= 0} is forward
   invariant and x decreases without bound in it. escape_x is 1e-3 (relative) left of g's
-  leftmost root; -inf where g has no such region (alpha = 0, or a hardening cubic).
+  leftmost root (``_equilibria``; g has one root in x < 0, a simple one, since h(x)(1 - x)^2
+  decreases where h > 0 there); -inf where g has no such region (alpha = 0, or a hardening
+  cubic).
 
 * **BOUNDED**: neither happened within the horizon (a statement about the horizon only).
 
@@ -34,16 +39,26 @@ t = 0 and by the reference baselines.
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 from dataclasses import dataclass
 from enum import IntEnum
+from fractions import Fraction
 
 import numpy as np
 from numba import njit
 
-from .model import Params, real_roots, restoring_force
+from .model import Params, force_and_derivative, restoring_force
 
 VELOCITY_PULL_IN_X = 0.95  # where the velocity certificate is checked (it holds for any x_p)
+# Roots of h(x)(1 - x)^2 = V^2 closer than this (times max(1, |x|)) count as one near-double
+# root, which is not split. Near a double root, P ~ A (x - r)^2 - eps, a rounding error e of P
+# moves the pair by ~ sqrt(e / A): float64 (e ~ 1e-16 sum |a_i|) resolves pairs only down to
+# ~ 1e-8 (measured: pairs 2e-8 apart come out of np.roots 1.0-1.7e-8 apart at alpha = 0, 0.5,
+# 2; below that they may become complex). 1e-6 keeps a factor 100 above that; a refused trap
+# costs only that the velocity certificate labels PULL_IN instead. Each root is proved in a
+# bracket of half-width ROOT_SEPARATION / 4, in exact arithmetic (``_equilibria``).
+ROOT_SEPARATION = 1e-6
 
 
 class Fate(IntEnum):
@@ -94,29 +109,109 @@ def _max_restoring_force(params: Params, lo: float) -> float:
     return max(0.0, max(values)) * (1 + 1e-12) + 1e-15
 
 
+def _horner(coeffs, x):
+    """The polynomial ``coeffs`` (highest first) at x, in x's arithmetic (exact for Fractions)."""
+    value = 0 * x
+    for c in coeffs:
+        value = value * x + c
+    return value
+
+
+def _sturm_count(coeffs: list[Fraction], lo: float, hi: float) -> int:
+    """Distinct real roots of the polynomial in (lo, hi] by Sturm's theorem, in rational
+    arithmetic (exact); lo may be -inf; neither end may be a root. A repeated root ends the
+    sequence at the gcd, which leaves the count of distinct roots unchanged."""
+    seq = [coeffs, [c * (len(coeffs) - 1 - i) for i, c in enumerate(coeffs[:-1])]]
+    while len(seq[-1]) > 1:
+        u, v = list(seq[-2]), seq[-1]
+        while len(u) >= len(v):  # u mod v
+            q = u[0] / v[0]
+            u = [a - q * b for a, b in zip(u[1:], v[1:] + [0] * (len(u) - len(v)), strict=True)]
+        while u and u[0] == 0:
+            u.pop(0)
+        if not u:
+            break
+        seq.append([-c for c in u])
+
+    def changes(x):
+        if x == -math.inf:
+            values = [q[0] * (-1) ** (len(q) - 1) for q in seq]
+        else:
+            values = [_horner(q, Fraction(x)) for q in seq]
+        signs = [value > 0 for value in values if value != 0]
+        return sum(a != b for a, b in itertools.pairwise(signs))
+
+    return changes(lo) - changes(hi)
+
+
+def _equilibria(alpha: float, cubic: float, V2: float, side: int) -> np.ndarray | None:
+    """The roots of h(x)(1 - x)^2 = V2 in (0, 1) (side = 1; V2 > 0) or in (-inf, 0) (side =
+    -1), sorted, or None where two roots (or a complex pair) lie closer than
+    ``ROOT_SEPARATION`` max(1, |x|).
+
+    On each side the equation is a polynomial P, with h(x) = x - side alpha x^2 + cubic x^3:
+    of degree 5 (cubic != 0), 4 (alpha != 0) or 3, its coefficients exact rationals of the float
+    parameters. np.roots gives every root; those with |Im| < ROOT_SEPARATION/2 max(1, |x|) and
+    real part on the side are the candidates (a complex one is half of a pair closer than the
+    threshold). A few Newton steps in float64 on the engine's force -h(x) + V2/(1 - x)^2 (same
+    roots, well conditioned up to the plate) polish each. Each is then proved in rational
+    arithmetic: P changes sign across [r - d, r + d] (d = ROOT_SEPARATION/4 max(1, |r|); the
+    brackets are disjoint), and Sturm's theorem counts as many distinct roots on the side as
+    there are brackets, so each bracket holds one root and there are no others."""
+    a, k = Fraction(side * alpha), Fraction(cubic)
+    coeffs = [k, -2 * k - a, k + 2 * a + 1, -a - 2, Fraction(1), -Fraction(V2)]
+    while coeffs[0] == 0:
+        coeffs.pop(0)
+    if V2 == 0:  # the root x = 0 of h lies on neither side: divide it out
+        coeffs.pop()
+    lo, hi = (0.0, 1.0) if side == 1 else (-math.inf, 0.0)
+    z = np.roots([float(c) for c in coeffs])
+    scale = np.maximum(1.0, np.abs(z))
+    z = np.sort_complex(
+        z[(np.abs(z.imag) < ROOT_SEPARATION / 2 * scale) & (lo < z.real) & (z.real < hi)]
+    )
+    if np.any(np.abs(np.diff(z)) < ROOT_SEPARATION * np.maximum(1.0, np.abs(z[1:]))):
+        return None
+    roots = []
+    for x in z.real:
+        for _ in range(8):
+            value, slope = force_and_derivative(x, V2, alpha, cubic)
+            if slope == 0:
+                break
+            step = value / slope
+            x -= step
+            if abs(step) <= 4 * np.finfo(float).eps * abs(x):
+                break
+        d = ROOT_SEPARATION / 4 * max(1.0, abs(x))
+        if not lo < x < hi or (roots and x - roots[-1] <= ROOT_SEPARATION * max(1.0, abs(x))):
+            return None
+        ends = (Fraction(max(lo, x - d)), Fraction(min(hi, x + d)))
+        if _horner(coeffs, ends[0]) * _horner(coeffs, ends[1]) >= 0:
+            return None
+        roots.append(float(x))
+    if _sturm_count(coeffs, lo, hi) != len(roots):
+        return None
+    return np.array(roots)
+
+
 @functools.lru_cache(maxsize=1024)
 def _automatic_rule(params: Params) -> FateRule:
     alpha, cubic = params.alpha, params.cubic
     vm2, vM2 = params.V_min**2, params.V_max**2
-
-    def g_escape(x):
-        return restoring_force(np.asarray(x, dtype=float), alpha, cubic) * (1 - x) ** 2 - vM2
-
     escape_x = -math.inf
     # g -> +inf as x -> -inf iff the leading term of h is positive there: alpha x^2 (cubic = 0)
     if (cubic == 0 and alpha > 0) or cubic < 0:
-        roots = real_roots(g_escape, -np.geomspace(1e6, 1e-9, 20_000))
-        if roots.size:
-            escape_x = float(roots[0] - 1e-3 * abs(roots[0]))
+        roots = _equilibria(alpha, cubic, vM2, -1)
+        if roots is not None and roots.size:
+            r = float(roots[0])  # the margin clears the bracket that proves r
+            escape_x = r - max(1e-3 * abs(r), ROOT_SEPARATION / 2 * max(1.0, abs(r)))
     if vm2 > 0:
-
-        def g_pull(x):
-            return restoring_force(np.asarray(x, dtype=float), alpha, cubic) * (1 - x) ** 2 - vm2
-
-        roots = real_roots(g_pull, np.linspace(0.0, 1.0, 20001)[:-1])
-        x_u = float(roots[-1]) if roots.size else 0.0
-        # any threshold above x_u is a trap; 1 % of the gap keeps it below the plate
-        return FateRule(x_u + 0.01 * (1.0 - x_u), 0.0, 0.0, escape_x, "trap")
+        roots = _equilibria(alpha, cubic, vm2, 1)
+        x_u = float(roots[-1]) if roots is not None and roots.size else 0.0
+        # any threshold above x_u is a trap; 1 % of the gap keeps it below the plate, and above
+        # the bracket that proves x_u
+        if roots is not None and 0.01 * (1.0 - x_u) > ROOT_SEPARATION / 4:
+            return FateRule(x_u + 0.01 * (1.0 - x_u), 0.0, 0.0, escape_x, "trap")
     x_p = VELOCITY_PULL_IN_X
     return FateRule(x_p, _max_restoring_force(params, x_p), params.c, escape_x, "velocity")
 

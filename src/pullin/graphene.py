@@ -18,8 +18,9 @@ from .bounds import (
     sknw19_lambda_squared,
     upper_amplitude_bound,
 )
+from .errors import OrbitNotFound
 from .model import Params
-from .orbits.shooting import OrbitNotFound, equilibrium_guesses, find_orbit
+from .orbits.shooting import equilibrium_guesses, find_orbit
 from .pull_in import fates_from_rest, pull_in_voltage
 from .reference import max_graphene_product
 

@@ -26,10 +26,11 @@ from scipy.ndimage import distance_transform_edt
 
 from .basins import AttractorMapper
 from .chaos.classify import Chaos, classify
+from .errors import OrbitNotFound
 from .fates import Fate
 from .integrate.ensemble import ScanResult, scan
 from .model import Params
-from .orbits.shooting import OrbitNotFound, central_orbit
+from .orbits.shooting import central_orbit
 
 
 def _check(mask, xs, vs) -> tuple[np.ndarray, float, float]:
@@ -161,11 +162,11 @@ def lim(
 class ErosionProfile:
     """Erosion profiles of the safe sets of one device over forcing (omega, f), the columns of
     ``EROSION_COLUMNS`` per (omega, f): GIM, IF and LIM of the bounded set at c = 0 (LIM about
-    the central T orbit) and of its regular part (``pullin.chaos.classify``: the starts on
-    invariant circles or island tori, bounded forever; NaN where there is no central T orbit
-    to measure rotation about), and of the T and 3T basins at c = ``basin_c`` (LIM: the
-    smallest over the attractor's points inside the grid; 0 where the attractor is not
-    found)."""
+    the central T orbit) and of its regular part (``pullin.chaos.classify``: the starts that
+    look like orbits on invariant circles or island tori at the horizon; NaN where there is no
+    central T orbit to measure rotation about), and of the T and 3T basins at c = ``basin_c``
+    (LIM: the smallest over the attractor's points inside the grid; 0 where the attractor is
+    not found)."""
 
     columns: dict
     x_range: tuple[float, float]

@@ -1,8 +1,9 @@
 """Basins of attraction (section 4, Fig. 7): for every initial condition, the attractor it
 settles on, or PULL_IN, ESCAPED or UNSETTLED, each told apart. ``capture``: the capture regions
-of an attractor, the certificate behind early termination. ``mapper``: the basin mapper."""
+of an attractor (sampled, not proved), behind early termination, and the check that two
+attractors' regions are disjoint. ``mapper``: the basin mapper."""
 
-from .capture import Attractor, attractor
+from .capture import Attractor, attractor, check_disjoint
 from .mapper import (
     OUTCOMES,
     AttractorMapper,
@@ -17,6 +18,7 @@ __all__ = [
     "AttractorMapper",
     "BasinResult",
     "attractor",
+    "check_disjoint",
     "discover",
     "find_attractors",
 ]

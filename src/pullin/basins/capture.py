@@ -1,13 +1,17 @@
-"""Capture regions of an attractor, the certificate behind early termination: around each
+"""Capture regions of an attractor, the sampled test behind early termination: around each
 point z_k of a stable nT orbit a *capture ellipse* E_k = {z : |B_k^-1 (z - z_k)| <= r} in the
 coordinates B_k in which DP^n(z_k) is a scaled rotation (focus) or diagonal (node), so that the
 linear part contracts by |mu| < 1 in that norm; r is the largest radius (halving from
-``CAPTURE_START``) for which P^n maps sampled points of the ellipse, on its boundary and inside,
-into the ellipse shrunk by (1 + |mu|)/2. A trajectory in E_k stays there and converges to the
-orbit. Second stage: the largest outer radius R (halving from ``OUTER_START``) such that every
-sampled start of the outer ellipse reaches the core of an inner one; a trajectory that enters
-the outer ellipse is labelled there, some 2000 periods earlier at section 4's c = 1e-3. Both
-checks are sampled, not interval arithmetic (tests/test_basins.py maps other random points)."""
+``CAPTURE_START``) for which P^n maps every sample of the ellipse (3 rings, at r, r/2 and r/10,
+of ``samples`` = 32 points) into the ellipse shrunk by (1 + |mu|)/2. Second stage: the largest
+outer radius R (halving from ``OUTER_START``) such that every sample of the outer ellipse (4
+rings, at R, 3R/4, R/2 and R/4, of ``OUTER_SAMPLES`` = 48 points) reaches the core of an inner
+one; a trajectory that enters the outer ellipse is labelled there, some 2000 periods earlier at
+section 4's c = 1e-3. Both checks are sampled, not proved: there is no interval enclosure of P^n
+between the samples and no bound on the nonlinear remainder inside the inner ellipse
+(tests/test_basins.py maps other random points of both). The outer regions of different
+attractors are checked to be disjoint (``check_disjoint``, exact for ellipses up to rounding), so
+no start can be claimed by two attractors."""
 
 from __future__ import annotations
 
@@ -15,6 +19,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ..fates import Fate
 from ..integrate.ensemble import EnsembleState, run_ensemble, scan
@@ -37,7 +42,8 @@ class Attractor:
     ``contraction`` the factor by which P^n shrinks the ellipse. ``outer_radius`` R >= r is
     the second stage: every sampled start of the ellipse of radius R (rings at R, 3R/4, R/2,
     R/4) reaches the inner ellipse's core (radius r/2) within ``entry_periods`` periods, so a
-    trajectory is labelled as soon as it enters the outer ellipse."""
+    trajectory is labelled as soon as it enters the outer ellipse. Both radii rest on samples
+    (module docstring)."""
 
     name: str
     orbit: PeriodicOrbit
@@ -59,7 +65,7 @@ def _adapted_basis(jac: np.ndarray) -> np.ndarray:
 
 def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attractor:
     """Build the capture ellipses of a stable orbit (raises ValueError if it is not stable or
-    no radius down to 1e-7 passes the contraction check).
+    no radius down to 1e-7 passes the sampled contraction check).
 
     Parameters
     ----------
@@ -68,7 +74,7 @@ def attractor(name: str, orbit: PeriodicOrbit, *, samples: int = 32) -> Attracto
     orbit : PeriodicOrbit
         A stable orbit at c > 0.
     samples : int
-        Points per circle of the contraction check.
+        Points per ring of the contraction check (three rings: at r, r/2, r/10).
 
     Returns
     -------
@@ -163,3 +169,44 @@ def _outer_region(orbit: PeriodicOrbit, centres, bases, inverse, r: float) -> tu
             pass
         R *= 0.5
     return r, 0
+
+
+def ellipse_gap(centre, inverse, radius, other_centre, other_inverse, other_radius) -> float:
+    """min over z of the ellipse {|inverse (z - centre)| <= radius} of |other_inverse (z -
+    other_centre)| / other_radius: the two ellipses meet iff it is <= 1. Exact up to rounding:
+    in the first ellipse's unit disc u the objective is |d + M u|, a convex quadratic, whose
+    minimum on the disc is at u = -M^-1 d if that lies inside, else on the circle, where
+    (M^T M + lam I) u = -M^T d with lam > 0 the root of |u(lam)| = 1 (the trust-region secular
+    equation; |u(lam)| falls strictly from |M^-1 d| > 1 at lam = 0 to below 1 at lam = |M^T d|)."""
+    A1, A2 = np.asarray(inverse, dtype=float), np.asarray(other_inverse, dtype=float)
+    M = (radius / other_radius) * A2 @ np.linalg.inv(A1)
+    d = A2 @ (np.asarray(centre, dtype=float) - np.asarray(other_centre, dtype=float))
+    d = d / other_radius
+    if math.hypot(*np.linalg.solve(M, d)) <= 1.0:
+        return 0.0  # the other ellipse's centre lies inside this one
+    s, Q = np.linalg.eigh(M.T @ M)
+    g = Q.T @ (M.T @ d)
+
+    def excess(lam: float) -> float:
+        return math.hypot(*(g / (s + lam))) - 1.0
+
+    lam = brentq(excess, 0.0, math.hypot(*g), xtol=1e-15, rtol=4 * np.finfo(float).eps)
+    u = -Q @ (g / (s + lam))
+    return float(math.hypot(*(d + M @ u)))
+
+
+def check_disjoint(attractors: list[Attractor]) -> None:
+    """Raise ValueError if the outer capture regions of two different attractors meet (a
+    start in both would go to whichever is checked first); ellipses that touch count as
+    meeting (``ellipse_gap`` <= 1 + 1e-9)."""
+    for i, a in enumerate(attractors):
+        for b in attractors[i + 1 :]:
+            for k, (ca, ia) in enumerate(zip(a.centres, a.inverse, strict=True)):
+                for j, (cb, ib) in enumerate(zip(b.centres, b.inverse, strict=True)):
+                    gap = ellipse_gap(ca, ia, a.outer_radius, cb, ib, b.outer_radius)
+                    if gap <= 1.0 + 1e-9:
+                        raise ValueError(
+                            f"the capture regions of {a.name} (point {k}) and {b.name} (point "
+                            f"{j}) overlap: a start in both would be labelled by whichever is "
+                            "checked first; use smaller outer radii"
+                        )

@@ -10,12 +10,13 @@ those starts again with every attractor known.
 
 Around each point z_k of a stable nT orbit a *capture ellipse* E_k = {z : |B_k^-1 (z - z_k)| <=
 r} is built in the coordinates B_k in which DP^n(z_k) is a scaled rotation (focus) or diagonal
-(node), so that the linear part contracts by |mu| < 1 in that norm; r is the largest radius
-(halving from ``CAPTURE_START``) for which P^n maps sampled points of the ellipse, on its
-boundary and inside, into the ellipse shrunk by (1 + |mu|)/2. A trajectory that enters E_k at a
-section time stays in it under P^n and converges to the orbit: its fate is then known and it
-stops. The check is sampled, not interval arithmetic (tests/test_basins.py maps other random
-points of each ellipse).
+(node), so that the linear part contracts by |mu| < 1 in that norm, with an outer region of
+radius R around it that leads into it (``pullin.basins.capture``). A trajectory that enters an
+outer region at a section time is labelled by that attractor and stops. Both regions are
+checked on samples (inner: 3 rings x 32 points, outer: 4 rings x 48 points per orbit point),
+not proved; the outer regions of different attractors are checked to be disjoint
+(``check_disjoint``) before every labelling. tests/test_basins.py maps other random points of
+each region and compares the labels with plain integration.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from ..orbits.shooting import (
     same_orbit,
 )
 from ..orbits.symmetric import symmetric_orbits
-from .capture import FIRST_ATTRACTOR, Attractor, attractor
+from .capture import FIRST_ATTRACTOR, Attractor, attractor, check_disjoint
 
 CHECK_EVERY = 5  # periods between capture checks, for the first SETTLE_FAST periods
 SETTLE_FAST = 200  # then every 10 CHECK_EVERY: most starts are captured by then
@@ -49,10 +50,10 @@ OUTCOMES = ("PULL_IN", "ESCAPED", "UNSETTLED")  # the labels after the attractor
 @dataclass(frozen=True)
 class BasinResult:
     """Per initial condition (arrays shaped like x0): ``label``, an index into ``names`` (the
-    attractors', then 'PULL_IN', 'ESCAPED', 'UNSETTLED'); ``settle_period``, when the fate
-    became certain (-1 if never); the final section state ``x``, ``v``. ``centres`` and
-    ``centre_names`` are the attractors' points. ``work_periods`` counts the trajectory-periods
-    integrated."""
+    attractors', then 'PULL_IN', 'ESCAPED', 'UNSETTLED'); ``settle_period``, when the start
+    was labelled (captured, pulled in or escaped; -1 if never); the final section state ``x``,
+    ``v``. ``centres`` and ``centre_names`` are the attractors' points. ``work_periods`` counts
+    the trajectory-periods integrated."""
 
     names: tuple[str, ...]
     label: np.ndarray
@@ -83,7 +84,7 @@ class BasinResult:
 
     @property
     def mean_settle_period(self) -> float:
-        """Mean periods until the fate was certain, over the starts captured by an attractor."""
+        """Mean periods until capture, over the starts captured by an attractor."""
         captured = self.label < len(self.attractor_names)
         return float(self.settle_period[captured].mean()) if captured.any() else math.nan
 
@@ -97,7 +98,9 @@ def _check_schedule(done: int) -> int:
 def _label(
     params, x0, v0, attractors, periods, N, scheme, early, progress, backend="cpu"
 ) -> BasinResult:
-    """One labelling pass (no discovery)."""
+    """One labelling pass (no discovery), after checking that no two attractors' outer capture
+    regions meet."""
+    check_disjoint(attractors)
     settle = None
 
     def capture(state: EnsembleState) -> None:
@@ -184,7 +187,7 @@ class AttractorMapper:
     steps_per_period, scheme
         The discretisation; attractors must have been found with the same.
     early : bool
-        Stop a start as soon as its fate is certain (default), or integrate every bounded start
+        Stop a start as soon as it is labelled (default), or integrate every bounded start
         to the horizon (the reference of the benchmark).
     backend : str
         Where the labelling integrates: "cpu" or "cuda" (``scan``'s backends); finding and

@@ -2,18 +2,23 @@
 
 At c = 0 the question of Fig. 3, "which starts stay bounded", has no finite-horizon answer: the
 bounded fraction of the grid falls from 0.784 at 100 periods to 0.724 at 5000 and still drifts
-as the chaotic layer leaks. Which starts lie on invariant circles (REGULAR: bounded forever,
-up to a small false-label rate) does: it bounds the forever-bounded fraction from below, the
-finite-horizon bounded fraction from above.
+as the chaotic layer leaks. Which starts look, at the horizon, like orbits on invariant circles
+or island tori (REGULAR) is a sharper finite-time label, not a proof: h is only C^1 at x = 0,
+below the smoothness KAM theorems assume. Measured: 0 of 2520 REGULAR starts of the
+calibration grids pulled in within 10^5 periods (CALIBRATION.md; 95 % Clopper-Pearson
+interval of the rate 0-0.15 %, ``summary.binomial_interval``). The regular fraction estimates
+the fraction bounded forever from below; the finite-horizon bounded fraction bounds it above.
 
 ``birkhoff``   weighted Birkhoff averages and digits (``weighted_birkhoff_digits``), the
                checkpoint ladder, MEGNO from growth factors, the resonance test
 ``classify``   ``classify`` -> ``ChaosResult``: labels ``Chaos`` (REGULAR, CHAOTIC, PULL_IN,
                ESCAPED, UNDECIDED) at every checkpoint, digits, MEGNO, FTLE, rotation number
-``early``      ``scan_until_regular``: ``scan`` that stops starts once regular (``RegularStops``),
-               ``compare_early_termination`` (wall-time ratio, worst amplitude difference)
+               (modulo 1); ``rotation_lift``: the rotation number with its whole turns
+``early``      ``scan_until_regular``: ``scan`` that stops starts once regular (``RegularStops``,
+               ``StopRule``; in a validated box of parameters only), ``compare_early_termination``
+               (wall-time ratio, worst amplitude difference)
 ``standard``   the Chirikov standard map with its tangent, for validation
-``kernels``    the numba kernels (the tile style of ``pullin.integrate.kernels``)
+``_kernels``   (private) the numba kernels (the tile style of ``pullin.integrate._kernels``)
 
 The thresholds come from a calibration at section 4's parameters (omega = 1.3; see the
 comments at ``classify.DIGITS_REGULAR`` and in ``early``); re-validate them elsewhere.
@@ -27,10 +32,12 @@ from .classify import (
     Chaos,
     ChaosResult,
     classify,
+    rotation_lift,
 )
 from .early import (
     EarlyTerminationCheck,
     RegularStops,
+    StopRule,
     compare_early_termination,
     scan_until_regular,
 )
@@ -47,6 +54,7 @@ __all__ = [
     "EarlyTerminationCheck",
     "RegularStops",
     "StandardIndicators",
+    "StopRule",
     "WBDigits",
     "circle_start",
     "classify",
@@ -54,6 +62,7 @@ __all__ = [
     "ladder",
     "megno_from_growth",
     "resonance_q",
+    "rotation_lift",
     "scan_until_regular",
     "standard_indicators",
     "weighted_birkhoff_digits",

@@ -1,11 +1,12 @@
 """REGULAR, CHAOTIC or pull-in: ``classify`` labels every start of the conservative map
 (c = 0) at each checkpoint of a ladder of horizons, from weighted Birkhoff digits and MEGNO.
 
-The indicators, one pass per start (``kernels.birkhoff_kernel``; the trajectory is ``scan``'s
+The indicators, one pass per start (``_kernels.birkhoff_kernel``; the trajectory is ``scan``'s
 bit for bit, so fate, exit period and amplitude are scan's too):
 
 * digits (``birkhoff``) of two observables: x(kT), and the rotation increment about the central
-  T point z*, whose WB average is the rotation number;
+  T point z*, whose WB average is the rotation number of the map about z* modulo 1 (the section
+  points alone cannot see whole turns; ``rotation_lift`` counts them);
 * MEGNO <Y> and the finite-time Lyapunov exponent of one deviation vector u0 = (1, 0.3)/|.|,
   propagated by the tangent map of the same splitting and renormalised every period. One vector
   suffices in two dimensions: the map preserves area, so for two deviation vectors the wedge
@@ -25,18 +26,20 @@ import numpy as np
 
 from .._memory import check_memory
 from ..fates import Fate, FateRule
-from ..integrate.ensemble import ScanResult, exits_and_amplitudes
-from ..integrate.kernels import TILE
-from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
+from ..integrate._kernels import TILE
+from ..integrate.ensemble import ScanResult, exits_and_amplitudes, initial_conditions
+from ..integrate.flow import trajectory
+from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int
 from ..model import Params
 from ._common import (
+    central_point,
     drive,
     prepare,
     require_conservative,
     work,
 )
+from ._kernels import birkhoff_kernel
 from .birkhoff import check_horizons, ladder, weight_table_bytes, weight_tables
-from .kernels import birkhoff_kernel
 
 # The criteria, calibrated in CALIBRATION.md (sections 4-5) at section 4's
 # parameters (omega = 1.3, c = 0) on 50 x 50 and 40 x 40 grids, validated on 100 x 100:
@@ -53,6 +56,11 @@ DIGITS_REGULAR = 6.0
 MEGNO_REGULAR = 2.5
 MEGNO_CHAOTIC = 5.0
 DEVIATION = (1.0, 0.3)  # the deviation vector at t = 0 (normalised)
+# rotation_lift: the largest |P(z*) - z*| of a centre taken as T-periodic (central_orbit's
+# Newton stops at 1e-11), and the largest angle step (turns) it follows (past it, a start
+# passes so close to z*(t) that the unwrapped angle could miss a turn)
+CENTER_GAP = 1e-8
+STEP_TURNS = 0.25
 
 
 class Chaos(IntEnum):
@@ -74,7 +82,9 @@ class ChaosResult:
     (``label``, ``digits``, ``megno``, ``ftle``, ``rotation``) and at each checkpoint of
     ``horizons`` (the ``checkpoint_*`` arrays, shape x0.shape + (H,); NaN once the start has
     pulled in or escaped). ``fate``, ``exit_period``, ``amplitude``, ``x``, ``v`` are ``scan``'s
-    over ``periods``; ``center`` is z*, the rotation's centre. FTLE per period T."""
+    over ``periods``; ``center`` is z*, the rotation's centre. FTLE per period T. ``rotation``
+    and ``checkpoint_rotation`` are rotation numbers modulo 1, in [0, 1): turns per period of
+    the Poincare map about z* less its whole turns (``rotation_lift``)."""
 
     params: Params
     periods: int
@@ -127,7 +137,9 @@ class ChaosResult:
 
     @property
     def rotation(self) -> np.ndarray:
-        """The rotation number about z* (turns per period) at the final horizon."""
+        """The rotation number about z* modulo 1 (turns per period, in [0, 1)) at the final
+        horizon; the whole turns per period it leaves out are
+        ``np.rint(rotation_lift(...) - rotation)`` (measured: 0 at omega = 1.2-1.35, 1 at 0.6)."""
         return self.checkpoint_rotation[..., -1]
 
     def describe(self, index) -> str:
@@ -138,7 +150,7 @@ class ChaosResult:
             return f"{label.name} in period {int(self.exit_period[index])}"
         return (
             f"{label.name}: {self.digits[index]:.1f} digits, rotation "
-            f"{self.rotation[index]:.6f}, MEGNO {self.megno[index]:.2f}"
+            f"{self.rotation[index]:.6f} (mod 1), MEGNO {self.megno[index]:.2f}"
         )
 
     def counts(self, horizon: int | None = None) -> dict[str, int]:
@@ -156,9 +168,9 @@ class ChaosResult:
 
     def bracket(self) -> dict[str, np.ndarray]:
         """Per checkpoint N: the fractions of each label, and the bounded fraction at N. The
-        regular fraction at N bounds the fraction bounded forever from below (up to the
-        residual false-REGULAR rate, ~0.1-0.3 % of REGULAR starts: CALIBRATION.md), the bounded
-        fraction at N from above."""
+        bounded fraction at N bounds the fraction bounded forever from above; the regular
+        fraction at N estimates it from below, a measurement, not a bound (0 of 2520 REGULAR
+        starts of the calibration grids pulled in within 10^5 periods: CALIBRATION.md)."""
         table: dict[str, np.ndarray] = {"horizon": self.horizons.copy()}
         for c in Chaos:
             table[c.name.lower()] = np.array(
@@ -239,7 +251,12 @@ def classify(
     Returns
     -------
     ChaosResult
-        Labels at every checkpoint and the indicators behind them.
+        Labels at every checkpoint and the indicators behind them. Its rotation numbers are
+        modulo 1: the increment of the section angle about z* over a period, wrapped to
+        [0, 1) turns. That is the lift wherever the angle of z(t) - z*(t) turns by less than
+        one turn per period (measured at omega = 1.2-1.35: ``_kernels``); at omega = 0.6 it
+        turns by 1.36-1.53 (the REGULAR starts of a 12 x 12 grid of Fig. 3's domain) and the
+        value is one less. ``rotation_lift`` gives the lift.
 
     Raises
     ------
@@ -301,3 +318,80 @@ def classify(
         lab.reshape(grid),
         *(out[..., o].reshape(grid) for o in (0, 1, 2, 3, 4)),
     )
+
+
+def rotation_lift(
+    params: Params,
+    x0,
+    v0,
+    periods: int,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+    center=None,
+) -> np.ndarray:
+    """The rotation number about the central T orbit with its whole turns: the angle of
+    z(t) - z*(t) (clockwise, about ``classify``'s z*), followed at every step end over
+    ``periods`` periods, in turns per period. ``classify``'s rotation is this modulo 1, so
+    ``np.rint(rotation_lift(...) - result.rotation)`` is the number of whole turns per period
+    it leaves out.
+
+    The value is the plain average (theta(nT) - theta(0)) / (2 pi n): on an invariant circle
+    it is off the rotation number by the oscillation of the angle about uniform rotation,
+    over n (measured at n = 100 on the REGULAR starts of a 12 x 12 grid of Fig. 3's domain:
+    at most 1.2e-3 at omega = 0.6 and 1.0e-3 at 1.3; ``classify``'s weighted average converges
+    much faster, so take the whole turns from here and the digits from there). One trajectory
+    at a time (``trajectory``): meant for a sample of starts.
+
+    Parameters
+    ----------
+    params : Params
+        The model, at c = 0.
+    x0, v0 : array_like
+        Starts, broadcast to one shape.
+    periods : int
+        n >= 1.
+    steps_per_period, scheme, center
+        As for ``classify``; ``center`` must be T-periodic to CENTER_GAP.
+
+    Returns
+    -------
+    numpy.ndarray
+        Turns per period, shaped like the starts; NaN for a start that pulls in or escapes
+        within n periods, or whose angle moves by more than STEP_TURNS in one step (it
+        passes too close to z*(t) for the step to resolve its winding).
+
+    Raises
+    ------
+    ValueError
+        At c > 0, for periods < 1, bad starts, a centre that is not T-periodic, or a path
+        that would not fit in memory.
+    """
+    require_conservative(params, "rotation_lift")
+    n = check_int("periods", periods, 1)
+    x0, v0 = initial_conditions(x0, v0)
+    kw = dict(steps_per_period=steps_per_period, scheme=scheme)
+    z = central_point(params, center, steps_per_period, scheme)
+    star = trajectory(params, z[0], z[1], 1, **kw)
+    gap = float(np.hypot(star.x[-1] - z[0], star.v[-1] - z[1]))
+    if star.x.size < 2 or not gap <= CENTER_GAP:
+        raise ValueError(
+            f"center = ({z[0]:.10g}, {z[1]:.10g}) is not a T-periodic point: |P(z*) - z*| = "
+            f"{gap:.2g} > {CENTER_GAP:g}; leave center out for central_orbit's"
+        )
+    steps = star.x.size - 1
+    check_memory(  # the paths of z* and of one start, their angles and steps
+        8.0 * 10 * (n * steps + 1), f"periods = {periods}", "one start's path", "use fewer periods"
+    )
+    xs = np.concatenate([np.tile(star.x[:-1], n), star.x[:1]])  # z*(t), T-periodic
+    vs = np.concatenate([np.tile(star.v[:-1], n), star.v[:1]])
+    out = np.full(x0.size, np.nan)
+    for i, (a, b) in enumerate(zip(x0.ravel(), v0.ravel(), strict=True)):
+        path = trajectory(params, a, b, n, **kw)
+        if path.fate != Fate.BOUNDED:
+            continue
+        step = np.diff(np.arctan2(vs - path.v, path.x - xs)) / (2 * np.pi)
+        step -= np.rint(step)  # each step's turn, in [-1/2, 1/2]
+        if np.abs(step).max() <= STEP_TURNS:
+            out[i] = step.sum() / n
+    return out.reshape(x0.shape)

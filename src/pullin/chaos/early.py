@@ -1,16 +1,20 @@
 """Early termination for long scans: ``scan_until_regular`` runs like ``scan`` but stops a start
-as soon as it is regular enough that its fate and amplitude at the horizon are settled.
+as soon as it looks regular enough that its fate and amplitude at the horizon are settled.
+It is ``pullin.chaos``'s entry point (``scan`` itself always integrates to the horizon).
 
-A stopped start keeps the fate BOUNDED and the amplitude max |x| reached so far. The kernel is
-``scan``'s (``period_of_tile`` itself) plus the streamed WB sums, the quarter maxima and one
-atan2 per period, no tangent: 1.02-1.05x scan's cost per period at N = 128, 1.2x at N = 64. A
-start may stop at a checkpoint N of a ladder of steps 2^(1/4) from 200 periods
-(``stop_ladder``) when
+A stopped start keeps the fate BOUNDED and the amplitude max |x| reached so far, and its
+section state at the stop (``RegularStops``: stopped is a label of its own, not a Fate). The
+kernel is ``scan``'s (``period_of_tile`` itself) plus the streamed WB sums, the quarter maxima
+and one atan2 per period, no tangent: 1.02-1.05x scan's cost per period at N = 128, 1.2x at
+N = 64. A start may stop at a checkpoint N of a ladder of steps 2^(1/4) from 200 periods
+(``stop_ladder``) when (``StopRule``, defaults below)
 
-* min(dig_x, dig_rot) > STOP_DIGITS at N and at the checkpoint two below (N / sqrt 2): the
-  REGULAR digits test with the same persistence in time as ``classify``'s (whose sqrt 2 ladder
-  overshoots the first N where it holds by up to sqrt 2). 5.5 digits, not 6: early termination
-  needs the fate at the horizon, not forever, and changed no fate in 31 000 stops;
+* min(dig_x, dig_rot) > STOP_DIGITS = 6 at N and at the checkpoint two below (N / sqrt 2):
+  ``classify``'s REGULAR digits test with its persistence in time (whose sqrt 2 ladder
+  overshoots the first N where it holds by up to sqrt 2). 5.5 digits (the previous default)
+  let sticky chaotic orbits stop: two starts 2.4e-3 short of their amplitude at (omega, f) =
+  (1.3, 0.2), one locked to the 5/9 chain at (1.4, 0.15) that pulled in at period 4924 after
+  a stop at 2690 (MEGNO 7.6 at 2800; CALIBRATION.md section 7);
 * the resonance guard: the rotation number is not locked (within max(3 10^-dig_rot, 1e-9)) to
   a p/q with LOCK_Q[0] <= q <= LOCK_Q[1]. Sticky orbits near the 13/22, 10/17, 17/29, 23/39 and
   24/37 chains look regular for thousands of periods, then leak or grow (CALIBRATION.md section 6);
@@ -23,31 +27,34 @@ start may stop at a checkpoint N of a ladder of steps 2^(1/4) from 200 periods
   largest deficit is ~8 (gap/2)^2 < 2.5e-4. On an island of a low-order chain (rot locked to
   m/q, q < LOCK_Q[0]: the 3T, 5T, 7T, 8T islands, 30 % of the stops) its own rotation about
   the island centre is unknown here: the quarters must agree within ISLAND_SPREAD and must not
-  rise or fall monotonically (a drift). ISLAND_SPREAD is 1e-5: at 5e-5 two of the 157 816
-  stops of the 500 x 500 grid were sticky chaotic orbits at the 5T chain (rotation 3/5, 7.3
-  digits, MEGNO rising past 5 after 4000 periods) whose amplitude still grew by 1.5e-3 and
-  1.8e-3.
+  rise or fall monotonically (a drift). ISLAND_SPREAD is 1e-5: at 5e-5 (and 5.5 digits) two of
+  the 157 816 stops of the 500 x 500 grid were sticky chaotic orbits at the 5T chain (rotation
+  3/5, 7.3 digits, MEGNO rising past 5 after 4000 periods) whose amplitude still grew by 1.5e-3
+  and 1.8e-3.
 
-Measured on Fig. 3's domain at 5000 periods, against ``scan`` (trajectory-periods):
+The rule is a sampled heuristic, not a bound: it is validated, and ``scan_until_regular``
+runs, only in the box of ``check_validated`` (alpha = 0.5, Vd = 0.01, cubic = 0, c = 0,
+1.1 <= omega <= 1.45, 0.05 <= f <= 0.45, at most 20000 periods). Measured with the defaults on
+Fig. 3's domain against ``scan`` (CALIBRATION.md section 7; ``python -m
+pullin.chaos.calibration.early_stop`` regenerates the validation rows, none of which was used
+to choose the rule; saving in trajectory-periods):
 
-    grid       rule                     saving   stopped   worst |d amp|   fates changed
-    100 x 100  CALIBRATION.md section 6      3.12x     6206       5.8e-4           0
-    200 x 200  CALIBRATION.md section 6      3.12x    25153       7.3e-4           0
-    100 x 100  island spread 5e-5       3.27x     6202       3.2e-4           0
-    200 x 200  island spread 5e-5       3.27x    25075       4.2e-4           0
-    500 x 500  island spread 5e-5       3.26x   157816       1.8e-3           0 (2 > 1e-3)
-    500 x 500  island spread 3e-5       3.10x                1.5e-3           0 (1 > 1e-3)
-    500 x 500  this module's defaults   2.73x                5.4e-4           0
-    500 x 500  defaults, 5e-6           2.53x                5.4e-4           0
+    cases ((omega, f); N = 64, 5000 periods)    starts  stopped  saving        worst |d amp|
+    validation: 3 x 3 lattice of the box, 80^2   57600    34889  2.04-7.36x    1.7e-4
+    validation: (1.3, 0.3), 100^2                10000     5734  2.53x         2.3e-4
+    validation: 3 points, 40^2, 20000 periods     4800     4198  8.41-18.98x   1.4e-4
+    validation: (1.275, 0.25), 60^2, N = 128      3600     2056  2.11x         7.8e-5
+    check: (1.3, 0.3), 200^2                     40000    23236  2.54x         4.2e-4
+    tuning: 17 cases, 40^2-100^2, to 20000      116900    88452  1.98-14.27x   3.1e-4
 
-(N = 64 for the 500 x 500 rows, 128 for the others.)
-In wall time, on a shared 2-core machine (``compare_early_termination``, scan and this run
-back to back), with island spread 5e-5: 2.9-3.3x on 100 x 100 and 2.7-2.9x on 200 x 200 at
-N = 128, 3.19x on 500 x 500 at N = 64; repeated runs of one scan vary by 10-20 % there. A
-looser gap test fails on the large grid: ``gap=0.015`` let one start stop 3e-2 short of its
-amplitude on 500 x 500.
+In every row no stopped start has another fate at the horizon, every other start has exactly
+``scan``'s fate, exit period and amplitude, and no stopped amplitude is off by more than the
+1e-3 that notebook 04 and the tests hold it to (a sampled worst of 4.2e-4, not a bound). The
+tuning cases at 5.5 digits: 89929 stops, worst 0.23 (3 over 1e-3), one changed fate. A looser
+gap test failed on a large grid at 5.5 digits: ``gap=0.015`` let one start stop 3e-2 short of
+its amplitude on 500 x 500.
 
-``compare_early_termination`` measures the ratio in wall time on any grid.
+``compare_early_termination`` measures the ratio in wall time on any grid (``make bench``).
 """
 
 from __future__ import annotations
@@ -55,14 +62,15 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from .._memory import check_memory
-from ..fates import Fate
-from ..integrate.ensemble import ScanResult, exits_and_amplitudes, scan
-from ..integrate.kernels import TILE
-from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
+from ..fates import Fate, FateRule
+from ..integrate._kernels import TILE
+from ..integrate.ensemble import FateSummary, ScanResult, exits_and_amplitudes, scan
+from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int
 from ..model import Params
 from ._common import (
     drive,
@@ -70,10 +78,10 @@ from ._common import (
     require_conservative,
     work,
 )
-from .birkhoff import check_horizons, weight_table_bytes, weight_tables
-from .kernels import birkhoff_kernel
+from ._kernels import birkhoff_kernel
+from .birkhoff import DIG_CAP, check_horizons, weight_table_bytes, weight_tables
 
-STOP_DIGITS = 5.5  # 5 changed a fate at 5000 periods on 100 x 100 (CALIBRATION.md M5), 5.5 none
+STOP_DIGITS = 6.0  # classify.DIGITS_REGULAR: 5.5 stopped sticky chaotic orbits (CALIBRATION.md 7)
 PERSIST = 0b101  # the digits test at N and at the checkpoint two below (bits: 0 = this one)
 STOP_SPREAD = 2e-4  # the quarters' max |x| within this of the max (with the gap test)
 STOP_GAP = 0.011  # the largest gap of the N rotation points (a clumped orbit waits)
@@ -84,16 +92,106 @@ STOP_MIN = 200  # no stop before this many periods
 STOP_RATIO = 2**0.25  # the stop ladder's step
 
 
-@dataclass(frozen=True)
-class RegularStops:
-    """What ``scan_until_regular`` returns: ``result`` is the ``ScanResult`` (a stopped start is
-    BOUNDED, with the amplitude so far and its section state at the stop), ``stop_period``
-    the period each start was stopped at (-1: integrated to the horizon or its fate), and at
-    the stop its ``digits`` (min(dig_x, dig_rot)), ``rotation`` number and quarter ``spread``
-    (NaN where not stopped), and the four quarters' max |x| (``quarters``, shape +
-    (4,)). ``horizons`` are the checkpoints a stop could happen at."""
+class _Criteria(NamedTuple):
+    """The stop rule as ``_kernels.birkhoff_kernel`` and ``_kernels.may_stop`` read it (numba
+    takes a NamedTuple by field name): ``StopRule``'s settings and the fixed ones (the first
+    checkpoint a start may stop at, the lock tolerance LOCK_TOLERANCE)."""
 
-    result: ScanResult
+    digits: float
+    persist: int
+    first: int
+    spread: float
+    gap: float
+    island_spread: float
+    q_lo: int
+    q_hi: int
+    lock_factor: float
+    lock_floor: float
+
+
+@dataclass(frozen=True)
+class StopRule:
+    """The stop rule of ``scan_until_regular`` (module docstring); the defaults are the
+    validated rule (CALIBRATION.md section 7), any other is the caller's experiment.
+
+    digits: the threshold of min(dig_x, dig_rot), in (0, 17). persist: the checkpoints where
+    the digits test must hold, as bits (bit 0: this checkpoint, which must be set; bit k: k
+    checkpoints below). spread: the quarter test off the islands. gap: the largest rotation gap
+    allowed off the islands (0: no gap test). island_spread: the quarter test on the islands of
+    the low-order chains. lock_q: the resonance guard's (q_lo, q_hi), 1 <= q_lo <= q_hi (q_lo
+    <= q <= q_hi: no stop; q < q_lo: an island), or None (no guard, no island test)."""
+
+    digits: float = STOP_DIGITS
+    persist: int = PERSIST
+    spread: float = STOP_SPREAD
+    gap: float = STOP_GAP
+    island_spread: float = ISLAND_SPREAD
+    lock_q: tuple[int, int] | None = LOCK_Q
+
+    def __post_init__(self) -> None:
+        if not 0 < self.digits < DIG_CAP:
+            raise ValueError(f"StopRule.digits = {self.digits} is out of range: 0 < digits < 17")
+        if (
+            not isinstance(self.persist, int)
+            or not 1 <= self.persist < 2**16
+            or not (self.persist & 1)
+        ):
+            raise ValueError(
+                f"StopRule.persist = {self.persist!r} is out of range: an odd integer in "
+                "[1, 2^16) (bit 0, the digits test at the stop itself, must be set)"
+            )
+        for name in ("spread", "island_spread"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"StopRule.{name} = {getattr(self, name)} is out of range: > 0")
+        if not 0 <= self.gap < 1:
+            raise ValueError(f"StopRule.gap = {self.gap} is out of range: 0 <= gap < 1 (0: off)")
+        if self.lock_q is not None:
+            q = tuple(self.lock_q)
+            if len(q) != 2 or not all(isinstance(k, int) for k in q) or not 1 <= q[0] <= q[1]:
+                raise ValueError(
+                    f"StopRule.lock_q = {self.lock_q!r} is out of range: None or integers "
+                    "(q_lo, q_hi) with 1 <= q_lo <= q_hi"
+                )
+            object.__setattr__(self, "lock_q", q)
+
+    def packed(self) -> _Criteria:
+        """The rule as the kernel reads it (the one place its layout is written)."""
+        q_lo, q_hi = self.lock_q if self.lock_q is not None else (10**9, 0)
+        return _Criteria(
+            float(self.digits), int(self.persist), STOP_MIN, float(self.spread),
+            float(self.gap), float(self.island_spread), int(q_lo), int(q_hi),
+            *map(float, LOCK_TOLERANCE),
+        )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class RegularStops(FateSummary):
+    """What ``scan_until_regular`` returns. Per start (arrays shaped like x0), ``scan``'s
+    fields, with one difference for the starts it stopped:
+
+    ``stop_period``: the period a start was stopped at, as regular (-1: integrated to the
+    horizon or to its fate). Stopped is a label of its own, not a ``Fate``: a stopped start's
+    ``fate`` is BOUNDED, ``exit_period`` -1 and ``amplitude`` the max |x| up to its stop: a
+    prediction of its full-horizon fate and amplitude, not integrated (in the validation the
+    same fate and within 4.2e-4: the module docstring). ``x``, ``v``: the last section state
+    integrated, at t = periods T for a start that ran to the horizon, (exit_period - 1) T for
+    one that left, stop_period T for a stopped one. At the stop: ``digits`` (min(dig_x, dig_rot)),
+    ``rotation`` number (modulo 1), quarter ``spread`` (NaN where not stopped) and the four
+    quarters' max |x| (``quarters``, shape + (4,)). ``horizons``: the checkpoints a stop could
+    happen at; ``stop_rule`` the rule; ``work_periods`` the trajectory-periods integrated."""
+
+    params: Params
+    periods: int
+    steps_per_period: int
+    scheme: str
+    rule: FateRule
+    stop_rule: StopRule
+    fate: np.ndarray
+    exit_period: np.ndarray
+    amplitude: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    work_periods: int
     stop_period: np.ndarray
     digits: np.ndarray
     rotation: np.ndarray
@@ -103,37 +201,38 @@ class RegularStops:
 
     @property
     def stopped(self) -> np.ndarray:
+        """Which starts were stopped as regular (their fate BOUNDED not integrated to the end)."""
         return self.stop_period > 0
 
     @property
     def saving(self) -> float:
         """Trajectory-periods of the full scan over those integrated here."""
-        r = self.result
-        return work(r.fate, r.exit_period, r.periods) / max(1, r.work_periods)
+        return work(self.fate, self.exit_period, self.periods) / max(1, self.work_periods)
 
 
-def criteria(
-    digits=STOP_DIGITS,
-    spread=STOP_SPREAD,
-    lock_q=LOCK_Q,
-    persist=PERSIST,
-    gap=STOP_GAP,
-    island_spread=ISLAND_SPREAD,
-    island_trend=True,
-    trend=False,
-    gap_uncertainty=LOCK_TOLERANCE[0],
-    island_digits=None,
-) -> np.ndarray:
-    """The stop rule as the kernel's array (``kernels.may_stop``): the digits threshold and its
-    persistence bits, the quarter spread, the resonance guard's (q_lo, q_hi) (None: off), the
-    largest rotation gap (0: off), on islands their spread, trend test and digits (default: as
-    elsewhere), and a trend test off the islands."""
-    q_lo, q_hi = lock_q if lock_q is not None else (10**9, 0)
-    return np.array([
-        digits, spread, q_lo, q_hi, *LOCK_TOLERANCE, STOP_MIN, persist, gap, island_spread,
-        float(island_trend), gap_uncertainty, float(trend),
-        digits if island_digits is None else island_digits,
-    ], dtype=float)  # fmt: skip
+VALIDATED = {"alpha": 0.5, "Vd": 0.01, "cubic": 0.0, "omega": (1.1, 1.45), "f": (0.05, 0.45)}
+VALIDATED_PERIODS = 20000  # the longest horizon of the validation
+
+
+def check_validated(params: Params, periods: int) -> None:
+    """A ValueError unless (params, periods) lie in the box the stop rule was validated in
+    (CALIBRATION.md section 7): alpha, Vd and cubic as in section 4, omega and f in their
+    intervals, at most VALIDATED_PERIODS periods. (c = 0 is checked before.)"""
+    box = (
+        f"the box the early stop was validated in: alpha = {VALIDATED['alpha']}, Vd = "
+        f"{VALIDATED['Vd']}, cubic = 0, c = 0, {VALIDATED['omega'][0]} <= omega <= "
+        f"{VALIDATED['omega'][1]}, {VALIDATED['f'][0]} <= f <= {VALIDATED['f'][1]}, periods "
+        f"<= {VALIDATED_PERIODS} (CALIBRATION.md section 7); use scan outside it"
+    )
+    for name, allowed in VALIDATED.items():
+        value = getattr(params, name)
+        inside = (
+            allowed[0] <= value <= allowed[1] if isinstance(allowed, tuple) else value == allowed
+        )
+        if not inside:
+            raise ValueError(f"Params.{name} = {value} is out of {box}")
+    if periods > VALIDATED_PERIODS:
+        raise ValueError(f"periods = {periods} is out of {box}")
 
 
 def stop_ladder(periods: int, first: int = STOP_MIN, ratio: float = STOP_RATIO) -> np.ndarray:
@@ -151,6 +250,7 @@ def scan_until_regular(
     v0,
     periods: int,
     *,
+    stop_rule: StopRule | None = None,
     horizons=None,
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
     scheme: str = DEFAULT_SCHEME,
@@ -159,7 +259,6 @@ def scan_until_regular(
     center=None,
     progress: bool | None = None,
     chunk: int | None = None,
-    **rule,
 ) -> RegularStops:
     """``scan`` that stops each start once it is regular at a checkpoint (module docstring).
 
@@ -167,27 +266,29 @@ def scan_until_regular(
     Parameters
     ----------
     params : Params
-        The model; c must be 0.
+        The model, inside the validated box (``check_validated``; c = 0).
     x0, v0 : array_like
         Initial conditions, broadcast to one shape.
     periods : int
-        The horizon. The checkpoints' weight tables grow with it: a horizon whose tables and
-        per-start sums would not fit in memory is refused up front (a ValueError).
+        The horizon, at most VALIDATED_PERIODS.
+    stop_rule : StopRule, optional
+        The stop rule (default ``StopRule()``, the validated one).
     horizons : list of int, optional
         The checkpoints a start may stop at (default ``stop_ladder(periods)``).
     steps_per_period, scheme, pull_in_x, escape_x, progress, center, chunk
         As for ``classify``.
-    **rule
-        The stop rule's settings, those of ``criteria`` (defaults: the module's constants);
-        e.g. ``digits=6.0``, ``lock_q=None`` (no resonance guard), ``gap=0`` (no gap test).
 
     Returns
     -------
     RegularStops
-        The ``ScanResult`` (``work_periods``: the trajectory-periods integrated, exactly) and
-        which starts were stopped, when.
+        ``scan``'s fields (``work_periods``: the trajectory-periods integrated, exactly), which
+        starts were stopped, when, and x, v at the stop for those.
     """
     require_conservative(params, "scan_until_regular")
+    stop_rule = StopRule() if stop_rule is None else stop_rule
+    if not isinstance(stop_rule, StopRule):
+        raise TypeError(f"stop_rule must be a StopRule, got {type(stop_rule).__name__}")
+    check_validated(params, check_int("periods", periods, 4))
     starts, periods = prepare(
         params, x0, v0, periods, steps_per_period, scheme, pull_in_x, escape_x, center
     )
@@ -207,14 +308,14 @@ def scan_until_regular(
     history = np.zeros(n, dtype=np.int64)
     stop = np.full(n, -1, dtype=np.int64)
     info = np.full((n, 7), np.nan)
-    crit = criteria(**rule)
-    tab, model, rule = starts.packed
+    crit = stop_rule.packed()
+    tab, model, fate_rule = starts.packed
     N = starts.tab.steps
 
     def call(active, k, done):
         birkhoff_kernel(
             starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, acc, None,
-            None, qmax, history, stop, info, active, k, done, N, tab, model, rule, TILE,
+            None, qmax, history, stop, info, active, k, done, N, tab, model, fate_rule, TILE,
             starts.center_pair, hz // 2, wtab, wsum, crit,
         )  # fmt: skip
 
@@ -223,21 +324,19 @@ def scan_until_regular(
     fate = starts.fate
     exit_period, amp = exits_and_amplitudes(fate, starts.when, starts.amp, N)
     shape = starts.shape
-    result = ScanResult(
+    return RegularStops(
         params,
         periods,
         N,
         scheme,
         starts.rule,
+        stop_rule,
         fate.reshape(shape),
         exit_period.reshape(shape),
         amp.reshape(shape),
         starts.x.reshape(shape),
         starts.v.reshape(shape),
         work(fate, exit_period, periods, stop),
-    )
-    return RegularStops(
-        result,
         stop.reshape(shape),
         *(info[:, o].reshape(shape) for o in range(3)),
         info[:, 3:].reshape((*shape, 4)),
@@ -346,7 +445,7 @@ def compare_early_termination(
     early = scan_until_regular(params, X, V, periods, progress=False, **options)
     early_seconds = time.perf_counter() - started
     early_cpu = time.process_time() - cpu
-    r, st = early.result, early.stopped
+    r, st = early, early.stopped
     diff = np.abs(r.amplitude - reference.amplitude)[st]
     same = (
         np.array_equal(r.fate[~st], reference.fate[~st])

@@ -28,8 +28,14 @@ def standard_orbit(q0, p0, k, n, u0, u1):
     would cost digits: q ~ 1e6 after 4e5 iterates), and a deviation vector (u0, u1) through
     the tangent map dp' = dp + k cos q dq, dq' = dq + dp', renormalised every iterate.
 
-    Returns q (n + 1), p (n + 1), the rotation increments p_{j+1} / 2 pi in [0, 1) (the lift of
-    q_{j+1} - q_j) (n) and the log growth factors ln d_j (n)."""
+    Returns q (n + 1), p (n + 1), the rotation increments P_{j+1} / 2 pi (n) and the log growth
+    factors ln d_j (n). P is the lift of p continued from p0 in [0, 2 pi): p plus 2 pi times the
+    whole turns that the reduction removed, so P_{j+1} = q_{j+1} - q_j for the lifted q, and
+    the increments are continuous along the orbit. (p / 2 pi itself jumps by 1 where an orbit
+    crosses p = 0 mod 2 pi, in the 0/1 libration islands and the chaotic sea, and its digits
+    measured the jump: 36 of the 144 starts of a 12 x 12 torus grid at k = 0.9 failed the
+    rotation-digits test alone.) On an orbit that stays in 0 <= p < 2 pi the two agree bit
+    for bit."""
     q = np.empty(n + 1)
     p = np.empty(n + 1)
     rot = np.empty(n)
@@ -39,12 +45,15 @@ def standard_orbit(q0, p0, k, n, u0, u1):
     norm = math.hypot(u0, u1)
     a = u0 / norm
     b = u1 / norm
+    turns = 0  # P = p + 2 pi turns
     for j in range(n):
         c = k * math.cos(q[j])
-        pn = (p[j] + k * math.sin(q[j])) % TWO_PI
+        s = p[j] + k * math.sin(q[j])
+        pn = s % TWO_PI
+        turns += round((s - pn) / TWO_PI)  # s - pn: a whole multiple of 2 pi
         q[j + 1] = (q[j] + pn) % TWO_PI
         p[j + 1] = pn
-        rot[j] = pn / TWO_PI
+        rot[j] = pn / TWO_PI + turns
         b2 = b + c * a
         a2 = a + b2
         norm = math.hypot(a2, b2)
@@ -57,8 +66,10 @@ def standard_orbit(q0, p0, k, n, u0, u1):
 @dataclass(frozen=True)
 class StandardIndicators:
     """The indicators of one standard-map orbit of 2 ``half`` iterates: the digits of the WB
-    averages of cos q and of the rotation increments, the rotation number, MEGNO <Y> and the
-    finite-time Lyapunov exponent (per iterate), and the range of p visited."""
+    averages of cos q and of the rotation increments (``standard_orbit``'s, continuous along
+    the orbit), the rotation number (turns of the lifted q per iterate; mod 1 it is the map's),
+    MEGNO <Y> and the finite-time Lyapunov exponent (per iterate), and the range of p visited
+    (p reduced to [0, 2 pi))."""
 
     k: float
     half: int

@@ -1,14 +1,15 @@
 """Flows, stroboscopic maps and ensembles of the model (paper eq. 4.1).
 
 ``schemes``: the splitting schemes and their one-period tables (why a conformally symplectic
-splitting, and not RK4). ``kernels``: the numba kernels. ``ensemble``: ``scan``,
+splitting, and not RK4). ``_kernels`` (private): the numba
+kernels; ``_cuda`` (private): the same arithmetic on a GPU. ``ensemble``: ``scan``,
 ``section_orbits`` and their driver ``run_ensemble`` with its per-chunk hook. ``flow``: one
 trajectory at a time, ``map_jacobian`` and ``trajectory``.
 """
 
+from ..errors import CudaUnavailable
 from .ensemble import (
     ChunkHook,
-    CudaUnavailable,
     EnsembleState,
     Orbit,
     ScanResult,

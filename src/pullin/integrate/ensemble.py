@@ -15,7 +15,7 @@ from tqdm.auto import tqdm
 from .._memory import check_memory
 from ..fates import Fate, FateRule, fate_rule, initial_fates
 from ..model import Params
-from .kernels import TILE, ensemble_kernel
+from ._kernels import TILE, ensemble_kernel
 from .schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int, tables
 
 # work (trajectory-steps) above which scan shows a progress bar by default
@@ -27,32 +27,15 @@ FIRST_HOOK_CODE = 3  # fate codes a hook may set to end trajectories (below: Fat
 BACKENDS = ("cpu", "cuda")
 
 
-@dataclass(frozen=True)
-class ScanResult:
-    """Per initial condition (arrays shaped like x0):
+class FateSummary:
+    """The fractions and shorter horizons of a result with per-start ``fate`` codes and
+    ``exit_period``s over ``periods``, under the fate ``rule`` (``ScanResult``, and
+    ``pullin.chaos.RegularStops``)."""
 
-    fate: ``Fate`` codes (int8). exit_period: the period n >= 1 in which the fate was decided
-    (0: decided at t = 0; -1: BOUNDED). amplitude: max |x(t)| over the step times up to then,
-    x clipped at the plate (x = 1): a PULL_IN trajectory reaches the plate, so its amplitude is
-    max(1, its largest swing to negative x); an ESCAPED one has the |x| at which its escape was
-    proved (it grows without bound after). x, v: the last section state, at t = periods T for
-    BOUNDED, else at (exit_period - 1) T. ``rule`` is the fate rule used; ``work_periods`` the
-    trajectory-periods integrated; ``sections`` (n, periods + 1, 2), only when recorded
-    (``run_ensemble(record=True)``), every section state (rows after a fate are unset).
-    """
-
-    params: Params
-    periods: int
-    steps_per_period: int
-    scheme: str
-    rule: FateRule
     fate: np.ndarray
     exit_period: np.ndarray
-    amplitude: np.ndarray
-    x: np.ndarray
-    v: np.ndarray
-    work_periods: int
-    sections: np.ndarray | None = None
+    periods: int
+    rule: FateRule
 
     def fraction(self, fate: Fate) -> float:
         """Fraction of the initial conditions with this fate."""
@@ -77,6 +60,34 @@ class ScanResult:
     @property
     def escape_x(self) -> float:
         return self.rule.escape_x
+
+
+@dataclass(frozen=True)
+class ScanResult(FateSummary):
+    """Per initial condition (arrays shaped like x0):
+
+    fate: ``Fate`` codes (int8). exit_period: the period n >= 1 in which the fate was decided
+    (0: decided at t = 0; -1: BOUNDED). amplitude: max |x(t)| over the step times up to then,
+    x clipped at the plate (x = 1): a PULL_IN trajectory reaches the plate, so its amplitude is
+    max(1, its largest swing to negative x); an ESCAPED one has the |x| at which its escape was
+    proved (it grows without bound after). x, v: the last section state, at t = periods T for
+    BOUNDED, else at (exit_period - 1) T. ``rule`` is the fate rule used; ``work_periods`` the
+    trajectory-periods integrated; ``sections`` (n, periods + 1, 2), only when recorded
+    (``run_ensemble(record=True)``), every section state (rows after a fate are unset).
+    """
+
+    params: Params
+    periods: int
+    steps_per_period: int
+    scheme: str
+    rule: FateRule
+    fate: np.ndarray
+    exit_period: np.ndarray
+    amplitude: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    work_periods: int
+    sections: np.ndarray | None = None
 
 
 @dataclass
@@ -124,22 +135,17 @@ def initial_conditions(x0, v0) -> tuple[np.ndarray, np.ndarray]:
     return x0, v0
 
 
-class CudaUnavailable(RuntimeError):
-    """backend='cuda' was asked for where numba-cuda or a GPU (or the simulator) is missing:
-    the message says what is missing and how to get it."""
-
-
 def ensemble_engine(backend: str = "cpu", record: bool = False) -> Callable[..., None]:
-    """The kernel of ``backend``, with ``kernels.ensemble_kernel``'s arguments: that kernel for
-    "cpu"; for "cuda" ``cuda.cuda_ensemble`` (numba.cuda is imported only then), once it is
+    """The kernel of ``backend``, with ``_kernels.ensemble_kernel``'s arguments: that kernel for
+    "cpu"; for "cuda" ``_cuda.cuda_ensemble`` (numba.cuda is imported only then), once it is
     known to run here (one clear error if there is no GPU, nor the simulator, or ``record``)."""
     if not isinstance(backend, str) or backend not in BACKENDS:
         raise ValueError(f"backend = {backend!r} is unknown: choose one of {list(BACKENDS)}")
     if backend == "cpu":
         return ensemble_kernel
-    from . import cuda
+    from . import _cuda
 
-    return cuda.ensemble_function(record)
+    return _cuda.ensemble_function(record)
 
 
 def run_ensemble(
@@ -188,7 +194,7 @@ def run_ensemble(
     desc : str
         The progress bar's label.
     backend : str
-        "cpu", or "cuda" for an NVIDIA GPU (``pullin.integrate.cuda``; no ``record`` there).
+        "cpu", or "cuda" for an NVIDIA GPU (``pullin.integrate._cuda``; no ``record`` there).
 
     Returns
     -------
@@ -295,7 +301,6 @@ def scan(
     escape_x: float | None = None,
     progress: bool | None = None,
     backend: str = "cpu",
-    stop_regular: bool = False,
 ) -> ScanResult:
     """Integrate every initial condition over ``periods`` forcing periods, in parallel.
 
@@ -319,40 +324,25 @@ def scan(
         Show a tqdm bar (default: only for long scans).
     backend : str
         "cpu" (tiles of trajectories on the cores) or "cuda" (one GPU thread per start, the same
-        arithmetic: ``pullin.integrate.cuda``; needs pullin's gpu extra and an NVIDIA GPU).
-    stop_regular : bool
-        At c = 0 only (CPU): stop each start once it is classified regular
-        (``pullin.chaos.scan_until_regular``): it keeps the fate BOUNDED and the amplitude so
-        far (within 1e-3 of the full horizon's on Fig. 3's grid), for 2.7x fewer
-        trajectory-periods on Fig. 3's domain. Its ``x``, ``v`` are the section state at the
-        stop. Without a central T orbit (the rotation's centre) no start stops.
+        arithmetic: ``pullin.integrate._cuda``; needs pullin's gpu extra and an NVIDIA GPU).
 
     Returns
     -------
     ScanResult
         Each start's fate, exit period, amplitude and last section state.
     """
-    options = dict(
+    return run_ensemble(
+        params,
+        x0,
+        v0,
+        periods,
         steps_per_period=steps_per_period,
         scheme=scheme,
         pull_in_x=pull_in_x,
         escape_x=escape_x,
         progress=progress,
+        backend=backend,
     )
-    if stop_regular:
-        if backend != "cpu":
-            raise ValueError(
-                f"stop_regular runs on the CPU only, got backend = {backend!r}: "
-                "use backend='cpu' or stop_regular=False"
-            )
-        from ..chaos.early import scan_until_regular
-        from ..orbits.shooting import OrbitNotFound
-
-        try:
-            return scan_until_regular(params, x0, v0, periods, **options).result
-        except OrbitNotFound:
-            pass  # no central T orbit to measure rotation about: nothing can stop early
-    return run_ensemble(params, x0, v0, periods, backend=backend, **options)
 
 
 def stroboscopic_map(params: Params, x0, v0, periods: int = 1, **options) -> ScanResult:

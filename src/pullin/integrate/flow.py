@@ -9,8 +9,8 @@ import numpy as np
 
 from ..fates import Fate, FateRule, fate_rule
 from ..model import Params
+from ._kernels import tangent_kernel
 from .ensemble import initial_conditions
-from .kernels import tangent_kernel
 from .schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, Tables, check_int, tables
 
 

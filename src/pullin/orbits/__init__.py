@@ -5,8 +5,8 @@ is a fixed point of P^n.
 ``find_orbit`` (multiple-shooting Newton), ``central_orbit``, ``recurrence_period``.
 ``symmetric``: every symmetric orbit of the reversible c = 0 map by 1-d root finding.
 ``continuation``: branches in c or omega, their folds, ``critical_damping`` (c*),
-``fold_curve``, ``follow``. ``damping``: section 4's table of c*, the paper's procedure and the
-confirmation by simulation.
+``step_converged`` (a fold at N, 2N and 4N), ``fold_curve``, ``follow``. ``damping``: section
+4's table of c*, the paper's procedure and the confirmation by simulation.
 """
 
 from .continuation import (
@@ -14,11 +14,13 @@ from .continuation import (
     Branch,
     Fold,
     FoldCurve,
+    SteppedFold,
     continue_orbit,
     critical_damping,
     fold_curve,
     follow,
     locate_fold,
+    step_converged,
 )
 from .damping import (
     DampingThreshold,
@@ -56,6 +58,7 @@ __all__ = [
     "PeriodStudy",
     "PeriodicOrbit",
     "Procedure",
+    "SteppedFold",
     "central_orbit",
     "classify",
     "confirm_fold",
@@ -75,5 +78,6 @@ __all__ = [
     "recurrence_period",
     "rotation_number",
     "same_orbit",
+    "step_converged",
     "symmetric_orbits",
 ]

@@ -89,6 +89,17 @@ def _tangent(J, previous):
     return t if t @ previous >= 0 else -t
 
 
+# a converged fold point z with |P^d(z) - z| below this, d a proper divisor of n, is taken for
+# an orbit of period d: the fold system vanishes to second order there, so Newton stops within
+# ~sqrt(tol) of it (the T orbit at its 1:3 resonance: 2.4e-5 away, |P(z) - z| = 4e-5), while the
+# 3T fold of section 4 has |P(z) - z| = 0.03
+LOWER_PERIOD_DISTANCE = 1e-3
+
+
+def _proper_divisors(n: int) -> tuple[int, ...]:
+    return tuple(d for d in range(1, n) if n % d == 0)
+
+
 def locate_fold(
     params: Params,
     period: int,
@@ -101,59 +112,110 @@ def locate_fold(
     tol: float = 1e-10,
     max_iter: int = 30,
 ) -> Fold:
-    """Refine a fold by Newton on the augmented system G(x, v, p) = (P^n(z) - z,
-    det(DP^n(z) - I)) = 0, whose Jacobian (central differences) is regular at a generic fold,
-    to |G| <= tol (the round-off floor of P^n is ~1e-13 n). Raises ``OrbitNotFound`` if it
-    does not converge."""
+    """Refine a fold of nT orbits of minimal period n by Newton on the augmented system
+    G(x, v, p) = (P^n(z) - z, det(DP^n(z) - I)) = 0 to |G| <= tol (the round-off floor of P^n
+    is ~1e-13 n), its Jacobian by central differences (regular at a generic fold). Raises
+    ``OrbitNotFound`` if it does not converge.
+
+    G is also solved by every orbit of a period d | n, d < n, at which DP^d has an (n/d)-th
+    root of unity as multiplier: in section 4 the central T orbit at its 1:3 resonance
+    (omega = 1.37958: tr DP = -1, so DP^3 = I), 1.6e-4 below the 3T fold at 1.37974, where
+    G vanishes to second order; Newton converges to it from the 3T branch. A required
+    distance from the lower-period orbits can only reject such a result, not find the fold;
+    so where Newton lands on one (|P^d(z) - z| < ``LOWER_PERIOD_DISTANCE``), it reruns from
+    the same start on the deflated system M(y) G(y), M = prod_d (1 + |P^d(z) - z|^-2)
+    (Farrell, Birkisson and Funke, SIAM J. Sci. Comput. 37 (2015) A2026). M G has the roots
+    of G but those orbits, where it stays away from 0 (|P^d(z) - z| vanishes to first order
+    there, DP^d - I being regular, against the second order of G: hence the power 2), and
+    its backtracking on |M G| steers the iterates off them; |P^d(z) - z| needs no knowledge
+    of where they are. Deflation on demand, because M distorts the Newton steps (M ~ 100 and
+    a steep gradient near the T orbit): where undeflated Newton lands on a genuine fold it is
+    left as it is, and the folds in c and the fold curves are the undeflated ones (always
+    deflated, Newton failed at two lattice points of notebook 06's quick fold curves, 3T
+    at omega = 1.3643 and 4T at 1.2, where undeflated Newton converges). A result still on a
+    lower-period orbit raises ``OrbitNotFound``."""
     if parameter not in CONTINUATION_PARAMETERS:
         raise ValueError(f"parameter = {parameter!r} is unknown: one of {CONTINUATION_PARAMETERS}")
     n = check_int("period", period, 1)
     N = steps_per_period
-    y = np.array([*np.ravel(point)[:2], value], dtype=float)
+    start = np.array([*np.ravel(point)[:2], value], dtype=float)
+    lower = _proper_divisors(n)
 
-    def G(y):
+    def distances(y):
+        """|P^d(z) - z| for each proper divisor d of n."""
+        q = _with(params, parameter, y[2])
+        images = [
+            map_jacobian(q, y[0], y[1], d, steps_per_period=N, scheme=scheme).image for d in lower
+        ]
+        return [float(np.hypot(*(image - y[:2]))) for image in images]
+
+    def G(y, deflated):
+        """(G(y), the system Newton solves: G, or M G if ``deflated``)."""
         q = _with(params, parameter, y[2])
         m = map_jacobian(q, y[0], y[1], n, steps_per_period=N, scheme=scheme)
-        return np.array([*(m.image - y[:2]), np.linalg.det(m.jacobian - np.eye(2))])
+        g = np.array([*(m.image - y[:2]), np.linalg.det(m.jacobian - np.eye(2))])
+        if not deflated:
+            return g, g
+        return g, g * math.prod(1.0 + 1.0 / max(e * e, 1e-300) for e in distances(y))
 
-    try:
-        g = G(y)
-    except ValueError as err:
-        raise OrbitNotFound(
-            f"no {n}T fold near {point_text(point)}, {parameter} = {value}: {err}"
-        ) from None
-    for _ in range(max_iter):
-        if np.linalg.norm(g) < tol:
-            break
-        steps = np.array([1e-7, 1e-7, 1e-5 * max(abs(y[2]), 1e-9)])
+    def newton(deflated):
+        y = start.copy()
         try:
-            D = np.column_stack([(G(y + e) - G(y - e)) / (2 * e.sum()) for e in np.diag(steps)])
-            dy = np.linalg.solve(D, -g)
-        except (ValueError, np.linalg.LinAlgError):
+            g, f = G(y, deflated)
+        except ValueError as err:
             raise OrbitNotFound(
-                f"the {n}T fold system cannot be solved at {point_text(y)}, {parameter} = {y[2]}"
+                f"no {n}T fold near {point_text(point)}, {parameter} = {value}: {err}"
             ) from None
-        scale = 1.0
-        while True:
-            trial = y + scale * dy
+        for _ in range(max_iter):
+            if np.linalg.norm(g) < tol:
+                return y, g
+            steps = np.array([1e-7, 1e-7, 1e-5 * max(abs(y[2]), 1e-9)])
             try:
-                g_trial = G(trial)
-                if np.linalg.norm(g_trial) < np.linalg.norm(g):
-                    break
-            except ValueError:
-                pass
-            scale *= 0.5
-            if scale < 1e-6:
-                raise OrbitNotFound(
-                    f"the {n}T fold in {parameter} stalled at {point_text(y)}, {y[2]}: "
-                    f"|G| = {np.linalg.norm(g):.2e}"
+                D = np.column_stack(
+                    [
+                        (G(y + e, deflated)[1] - G(y - e, deflated)[1]) / (2 * e.sum())
+                        for e in np.diag(steps)
+                    ]
                 )
-        y, g = trial, g_trial
-    else:
+                dy = np.linalg.solve(D, -f)
+            except (ValueError, np.linalg.LinAlgError):
+                raise OrbitNotFound(
+                    f"the {n}T fold system cannot be solved at {point_text(y)}, {parameter} = "
+                    f"{y[2]}"
+                ) from None
+            scale = 1.0
+            while True:
+                trial = y + scale * dy
+                try:
+                    g_trial, f_trial = G(trial, deflated)
+                    if np.linalg.norm(f_trial) < np.linalg.norm(f):
+                        break
+                except ValueError:
+                    pass
+                scale *= 0.5
+                if scale < 1e-6:
+                    raise OrbitNotFound(
+                        f"the {n}T fold in {parameter} stalled at {point_text(y)}, {y[2]}: "
+                        f"|G| = {np.linalg.norm(g):.2e}"
+                    )
+            y, g, f = trial, g_trial, f_trial
         raise OrbitNotFound(
             f"the {n}T fold in {parameter} did not converge from {point_text(point)}, {value}: "
             f"|G| = {np.linalg.norm(g):.2e}"
         )
+
+    def lower_period(y):
+        """The proper divisors d of n with z (nearly) a fixed point of P^d."""
+        return [d for d, e in zip(lower, distances(y), strict=True) if e < LOWER_PERIOD_DISTANCE]
+
+    y, g = newton(deflated=False)
+    if lower_period(y):
+        y, g = newton(deflated=True)
+        if near := lower_period(y):
+            raise OrbitNotFound(
+                f"the {n}T fold system from {point_text(point)}, {parameter} = {value} converges "
+                f"to an orbit of period {near[0]} at {point_text(y)}, {parameter} = {y[2]}"
+            )
     return Fold(
         parameter,
         float(y[2]),
@@ -164,6 +226,68 @@ def locate_fold(
         N,
         scheme,
     )
+
+
+@dataclass(frozen=True)
+class SteppedFold:
+    """One fold at N, 2N and 4N steps per period (``folds``). The published c* is the 2N value
+    (``value``) with the step-error estimate ``error`` = |c(N) - c(2N)|, which bounds the
+    error of c(2N) wherever halving the step at least halves the error (|e_2N| <= |e_N| / 2
+    gives |e_2N| <= |c(N) - c(2N)|); ``holds``: the 4N value lies within it.
+
+    Measured on section 4's table of c* (3T, 4T, 7T, 10T at omega = 1.21, 3T at 1.3; N =
+    128) against N = 2048: |c(2N) - c(2048)| = 0.07-0.17 |c(N) - c(2N)|. No Richardson
+    extrapolation: the orbits cross the kink of h at x = 0, where the scheme's order drops
+    (``integrate.schemes``), and the observed order is erratic: the successive differences of
+    c at N, 2N, 4N, 8N, 16N change sign on every row and give orders 1.0 to 6.1. Extrapolating
+    with order 4 improves three rows and worsens two (10T: 4.2e-5 from c(2048), against 2.3e-5
+    for c(2N); 3T at omega = 1.3: 1.0e-7 against 7.3e-8)."""
+
+    folds: tuple[Fold, Fold, Fold]
+
+    @property
+    def value(self) -> float:
+        return self.folds[1].value
+
+    @property
+    def error(self) -> float:
+        return abs(self.folds[0].value - self.folds[1].value)
+
+    @property
+    def holds(self) -> bool:
+        return abs(self.folds[2].value - self.value) <= self.error
+
+
+def step_converged(fold: Fold) -> SteppedFold:
+    """``fold`` refined at twice and four times its steps per period by ``locate_fold`` from
+    it (the finer map's fold lies a step error away); raises ``OrbitNotFound`` where it cannot
+    be refined."""
+    folds = [fold]
+    for factor in (2, 4):
+        folds.append(
+            locate_fold(
+                fold.params,
+                fold.period,
+                fold.parameter,
+                folds[-1].point,
+                folds[-1].value,
+                steps_per_period=factor * fold.steps_per_period,
+                scheme=fold.scheme,
+            )
+        )
+    return SteppedFold(tuple(folds))
+
+
+def _fold_from(params, n, parameter, starts, N, scheme) -> Fold | None:
+    """``locate_fold`` from the first of ``starts`` (point, value) from which it converges."""
+    for point, value in starts:
+        try:
+            return locate_fold(
+                params, n, parameter, point, value, steps_per_period=N, scheme=scheme
+            )
+        except OrbitNotFound:
+            continue
+    return None
 
 
 def continue_orbit(
@@ -185,9 +309,9 @@ def continue_orbit(
     degrees); predictor along the null vector of [DP^n - I, dP^n/dp], corrector Newton on
     {P^n(z) - z = 0, t . (y - y_pred) = 0}; the arclength step adapts between 1e-9 and
     ``max_step``. A fold is where the tangent's p-component changes sign; each is refined by
-    ``locate_fold``. Stops at ``stop``, when p leaves its range (c < 0, omega <= 0) or
-    ``bounds``, after ``max_points``, at the first fold if ``stop_at_fold``, or when the step
-    collapses.
+    ``locate_fold`` from the branch point on either side of it, the nearer first. Stops at
+    ``stop``, when p leaves its range (c < 0, omega <= 0) or ``bounds``, after
+    ``max_points``, at the first fold if ``stop_at_fold``, or when the step collapses.
 
     Parameters
     ----------
@@ -274,21 +398,22 @@ def continue_orbit(
             -_with(params, parameter, p_new).c * n * _with(params, parameter, p_new).period
         )
         fold_here = np.sign(t_new[2]) != np.sign(t[2])
+        # the two branch points around the fold, the one nearer first (where the tangent's
+        # p-component, interpolated linearly in arclength, vanishes)
+        around = [(y[:2].copy(), y[2] * scale), (z[:2].copy(), p_new)]
+        if abs(t[2]) > abs(t_new[2]):
+            around.reverse()
         y, t = z, t_new
         values.append(p_new)
         points.append(y[:2].copy())
         traces.append(float(np.trace(jac)))
         kinds.append(classify(float(np.trace(jac)), det))
         if fold_here:
-            try:
-                folds.append(
-                    locate_fold(
-                        params, n, parameter, y[:2], p_new, steps_per_period=N, scheme=scheme
-                    )
-                )
-            except OrbitNotFound:
+            fold = _fold_from(params, n, parameter, around, N, scheme)
+            if fold is None:
                 end = f"fold near {parameter} = {p_new:.6g} not refined"
                 break
+            folds.append(fold)
             if stop_at_fold:
                 end = "fold"
                 break

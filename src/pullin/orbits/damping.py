@@ -13,7 +13,14 @@ import numpy as np
 from ..fates import Fate
 from ..integrate.ensemble import scan, section_orbits
 from ..model import Params
-from .continuation import Branch, Fold, continue_orbit, critical_damping, locate_fold
+from .continuation import (
+    Branch,
+    Fold,
+    SteppedFold,
+    continue_orbit,
+    critical_damping,
+    step_converged,
+)
 from .shooting import OrbitNotFound, PeriodicOrbit, find_orbit
 from .symmetric import symmetric_orbits
 
@@ -232,15 +239,17 @@ def confirm_fold(
 @dataclass(frozen=True)
 class DampingThreshold:
     """One row of section 4's table of c*: the nT ``orbit`` (c = 0, elliptic), its ``fold``
-    (and ``fold_fine`` at twice the steps per period), the ``branch`` through the fold back to
-    c = 0 on the hyperbolic ``partner``, the paper's procedure in three readings
-    (``procedure``: capture in the island's core; ``finite``: the same within ``horizon``
-    periods; ``strict``: converged to 1e-3 while area contracts by e^-30) on a fixed logarithmic
-    grid of dampings, and the fold confirmed by simulation (``check``)."""
+    at the orbit's steps per period N (and ``steps``, the fold at N, 2N and 4N: the published
+    c* is ``steps.value`` at 2N, with its step-error estimate ``steps.error``), the ``branch``
+    through the fold back to c = 0 on the hyperbolic ``partner``, the paper's procedure in
+    three readings (``procedure``: capture in the island's core; ``finite``: the same within
+    ``horizon`` periods; ``strict``: converged to 1e-3 while area contracts by e^-30) on a
+    fixed logarithmic grid of dampings around the fold at N, and that fold confirmed by
+    simulation at N (``check``)."""
 
     orbit: PeriodicOrbit
     fold: Fold
-    fold_fine: Fold
+    steps: SteppedFold
     branch: Branch
     partner: PeriodicOrbit
     procedure: Procedure
@@ -302,9 +311,7 @@ def damping_threshold(
         raise ValueError("damping_threshold starts from an elliptic orbit at c = 0")
     n, N, scheme = orbit.period, orbit.steps_per_period, orbit.scheme
     fold = critical_damping(orbit.params, n, orbit.points[0], steps_per_period=N, scheme=scheme)
-    fine = locate_fold(
-        orbit.params, n, "c", fold.point, fold.value, steps_per_period=2 * N, scheme=scheme
-    )
+    steps = step_converged(fold)
     # the unstable partner: where the branch through the fold returns to c = 0
     branch = continue_orbit(orbit, "c", 1.0, max_step=branch_max_step)
     if branch.end != "parameter range" or branch.values[-1] != 0:
@@ -325,18 +332,22 @@ def damping_threshold(
     )
     check = confirm_fold(fold, orbit, margin=margin, max_periods=max_periods)
     return DampingThreshold(
-        orbit, fold, fine, branch, partner, procedure, finite, strict, horizon, check
+        orbit, fold, steps, branch, partner, procedure, finite, strict, horizon, check
     )
 
 
 @dataclass(frozen=True)
 class PeriodStudy:
     """c* against the period: per elliptic symmetric orbit of ``params`` (c = 0), its period n,
-    fold ``c_fold``, axis point (x, v) and Floquet ``rotation``; the power-law fit c* ~ n^slope
-    and the exponential fit c* ~ exp(rate n) with the rms residual of log c* of each."""
+    fold ``c_fold`` at the study's steps per period N and its step-error estimate
+    ``c_fold_error`` = |c(N) - c(2N)| (nan where the fold cannot be refined at 2N and 4N,
+    ``step_converged``), axis point (x, v) and Floquet ``rotation``; the power-law fit c* ~
+    n^slope and the exponential fit c* ~ exp(rate n) of c(N) with the rms residual of log c*
+    of each."""
 
     periods: np.ndarray
     c_fold: np.ndarray
+    c_fold_error: np.ndarray
     points: np.ndarray
     rotation: np.ndarray
     slope: float
@@ -362,7 +373,11 @@ def damping_vs_period(
                 )
             except OrbitNotFound:
                 continue
-            rows.append((n, fold.value, *orbit.points[0], orbit.rotation))
+            try:
+                error = step_converged(fold).error
+            except OrbitNotFound:
+                error = math.nan
+            rows.append((n, fold.value, error, *orbit.points[0], orbit.rotation))
     if len(rows) < 2:
         raise OrbitNotFound(f"fewer than two elliptic symmetric orbits of period <= {max_period}")
     rows = np.array(rows)
@@ -374,8 +389,9 @@ def damping_vs_period(
     return PeriodStudy(
         ns.astype(int),
         cs,
-        rows[:, 2:4],
-        rows[:, 4],
+        rows[:, 2],
+        rows[:, 3:5],
+        rows[:, 5],
         float(slope),
         float(intercept),
         power_rms,

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import OrbitNotFound
 from ..fates import fate_rule
 from ..integrate.flow import Trajectory, segment_flow, segment_path
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int, tables
@@ -19,11 +20,6 @@ from .floquet import OrbitKind, classify, multipliers, rotation_number
 
 # |P^d(z) - z| below this (relative to 1 + |z|) at a proper divisor d of n: not minimal
 MINIMAL_PERIOD_TOL = 1e-7
-
-
-class OrbitNotFound(RuntimeError):
-    """Newton's method did not converge to a periodic orbit of the requested minimal period
-    (or the orbit asked for does not exist at these parameters)."""
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,9 @@
 """``make bench``: every speed claim of the project, measured in one run and printed as ratios
 against a baseline measured in the same run (these machines are shared and noisy).
 
+0. The machine: CPU model, cores, vector extensions, the CPU numba compiles for; whether the
+   tile kernel of ``scan`` is vectorised (counted in the assembly numba emits) and the FP64
+   division throughput, which bounds the cost of a kick (one division per lane).
 1. ``scan`` against a plain numba RK4 loop, parallel over trajectories as the engine is, at
    equal accuracy per period (the worst one-period error over a sample of orbit points, both
    measured here against DOP853), and against SciPy's solve_ivp (DOP853) on a sample,
@@ -11,29 +14,189 @@ against a baseline measured in the same run (these machines are shared and noisy
    rule): wall time and the mean periods to capture.
 3. The safety atlas on 1 and 2 dask workers (the scaling once written to figures/).
 4. What a slider change costs in each explorer.
-5. Fig. 3's map with the early termination of regular starts (``scan(stop_regular=True)``)
+5. Fig. 3's map with the early termination of regular starts (``chaos.scan_until_regular``)
    against the full horizon: wall, CPU and trajectory-period ratios, the worst amplitude
    difference of a stopped start (must be <= 1e-3) and the fates (must all agree).
+
+``--emulate-avx2`` reruns it with ``NUMBA_CPU_NAME=haswell NUMBA_CPU_FEATURES=''`` (an AVX2
+target on a host with AVX-512). NUMBA_CPU_NAME alone is not enough: numba then still passes
+the host's feature list to LLVM, AVX-512 included.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
+import re
+import sys
 import tempfile
 import time
+from collections import Counter
+from pathlib import Path
 
 import numba
 import numpy as np
+from numba import njit, prange
 
 from ..basins import AttractorMapper
 from ..fates import Fate, fate_rule
-from ..integrate import scan
-from ..model import Params
+from ..integrate import scan, tables
+from ..integrate.ensemble import ensemble_engine
+from ..model import Params, force
 from ..reference import dop853_fate, dop853_sections, rk4_fates
 
 FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 5.0, 1000.0, 0.005
 SECTION4 = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
+VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl")
+LLVM_FLAG_NAMES = {"sse4_2": "sse4.2"}  # llvmlite's names, where they differ from the kernel's
+AVX2_TARGET = {"NUMBA_CPU_NAME": "haswell", "NUMBA_CPU_FEATURES": ""}  # features: the CPU's own
+REGISTERS = {128: "xmm", 256: "ymm", 512: "zmm"}
+# an FP64 arithmetic instruction (AT&T or Intel syntax): mnemonic, packed p or scalar s, operands
+FP64_OP = re.compile(
+    r"^\s*(v?(?:add|sub|mul|div|min|max|sqrt|fn?m(?:add|sub)\d*)([ps])d)\s+(.*)$", re.M
+)
+
+
+def machine_facts() -> dict:
+    """The CPU model, its logical cores, which of VECTOR_FLAGS it has (/proc/cpuinfo's flags,
+    else llvmlite's host features), the CPU that numba compiles for, and the NUMBA_CPU_NAME and
+    NUMBA_CPU_FEATURES overrides (None: not set)."""
+    import llvmlite.binding as ll
+
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        text = ""
+    fields = dict(re.findall(r"^(model name|flags)\s*:\s*(.*)$", text, re.M)[::-1])  # first
+    if "flags" in fields:
+        have, source = set(fields["flags"].split()), "/proc/cpuinfo"
+    else:
+        features = ll.get_host_cpu_features()
+        have = {f for f in VECTOR_FLAGS if features.get(LLVM_FLAG_NAMES.get(f, f), False)}
+        source = "llvmlite"
+    return {
+        "cpu": fields.get("model name") or ll.get_host_cpu_name(),
+        "logical_cores": os.cpu_count(),
+        "extensions": [f for f in VECTOR_FLAGS if f in have],
+        "extensions_from": source,
+        "target_cpu": numba.config.CPU_NAME or ll.get_host_cpu_name(),
+        "numba_cpu_name": os.environ.get("NUMBA_CPU_NAME"),
+        "numba_cpu_features": os.environ.get("NUMBA_CPU_FEATURES"),
+    }
+
+
+def target_label(facts: dict) -> str:
+    """The CPU the kernels are compiled for, and whether NUMBA_CPU_NAME chose it."""
+    if facts["numba_cpu_name"] is None:
+        return f"{facts['target_cpu']} (the host; NUMBA_CPU_NAME not set)"
+    features = facts["numba_cpu_features"]
+    return f"{facts['target_cpu']} (NUMBA_CPU_NAME set; NUMBA_CPU_FEATURES " + (
+        "not set: the host's features)" if features is None else f"= {features!r})"
+    )
+
+
+def compiled_text(dispatcher, sig, kind: str = "asm") -> str:
+    """The assembly (``kind`` "asm") or optimised LLVM IR ("llvm") that numba emits for
+    ``dispatcher`` at the signature ``sig``, the gufuncs of its prange loops included. numba
+    disables the inspection of code loaded from its cache, so a fresh copy of the same py_func
+    is compiled, with the same options and the current target CPU, and not cached."""
+    options = {k: v for k, v in dispatcher.targetoptions.items() if k not in ("cache", "nopython")}
+    fresh = njit(**options)(dispatcher.py_func)
+    fresh.compile(sig)
+    return getattr(fresh, f"inspect_{kind}")(sig)
+
+
+def fp64_ops(asm: str) -> Counter:
+    """FP64 arithmetic instructions in ``asm``, counted by (kind, bits): kind "div" or "other";
+    bits 64 for a scalar (sd) instruction, else the widest register named (xmm 128, ymm 256,
+    zmm 512) of the packed (pd) one."""
+    counts: Counter = Counter()
+    for op, packed, operands in FP64_OP.findall(asm):
+        bits = 64
+        if packed == "p":
+            bits = max((b for b, reg in REGISTERS.items() if reg in operands), default=128)
+        counts["div" if "div" in op else "other", bits] += 1
+    return counts
+
+
+def vector_width(counts: Counter) -> int:
+    """The widest register of the packed divisions in ``fp64_ops``'s counts, in bits (0: none)."""
+    return max((bits for kind, bits in counts if kind == "div" and bits > 64), default=0)
+
+
+def vector_summary(counts: Counter) -> str:
+    """``fp64_ops``'s counts in words: the vector width of the divisions, then the counts."""
+
+    def by_width(kind: str) -> str:
+        packed = [f"{counts[kind, b]} {reg}" for b, reg in REGISTERS.items() if counts[kind, b]]
+        return f"packed {' + '.join(packed) or 'none'}, scalar {counts[kind, 64]}"
+
+    width = vector_width(counts)
+    head = f"vectorised at {width} bits ({width // 64} doubles)" if width else "not vectorised"
+    return f"{head}: divisions {by_width('div')}; other FP64 arithmetic {by_width('other')}"
+
+
+@njit(parallel=True, cache=True)
+def _divide_rows(c, x, reps):
+    """x <- c / x, ``reps`` times, one row per thread: independent FP64 divisions (x alternates
+    between two values), packed where LLVM vectorises the row loop."""
+    for k in prange(x.shape[0]):
+        for _ in range(reps):
+            for i in range(x.shape[1]):
+                x[k, i] = c[k, i] / x[k, i]
+
+
+def division_ns(lanes: int = 512, reps: int = 100_000, repeats: int = 5) -> float:
+    """Wall ns per FP64 division with every numba thread dividing a row of ``lanes`` (in L1)
+    ``reps`` times, the best of ``repeats``: the bound that division throughput sets on a
+    kernel, in the same units as the engine's ns per kick-lane."""
+    rows = numba.get_num_threads()
+    rng = np.random.default_rng(0)
+    c, x = 2.0 + rng.random((rows, lanes)), 1.0 + rng.random((rows, lanes))
+    _divide_rows(c, x, 1)  # compile (or load from cache)
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        _divide_rows(c, x, reps)
+        best = min(best, time.perf_counter() - t0)
+    if not np.isfinite(x).all():
+        raise RuntimeError("the division probe diverged")
+    return best / (rows * lanes * reps) * 1e9
+
+
+def divisions_per_kick() -> int:
+    """FP64 divisions per lane and kick of ``scan``: its kick evaluates the force of eq. (4.1)
+    (``model.force``; the derivative that ``force_and_derivative`` adds is dead code without
+    deviation vectors), counted as the fdiv instructions in the LLVM IR numba emits for it."""
+    ir = compiled_text(force, (numba.float64,) * 4, "llvm")
+    return len(re.findall(r"= fdiv ", ir))
+
+
+def machine_bench(N: int) -> dict:
+    """Section 0: the machine facts, the vectorisation of ``scan``'s tile kernel (the ensemble
+    kernel, into which ``period_of_tile`` is inlined) and of the division probe, the FP64
+    division throughput and the divisions per kick-lane."""
+    facts = machine_facts()
+    scan(SECTION4, np.array([0.1, 0.2]), np.zeros(2), 1, steps_per_period=N)  # its signature
+    kernel = ensemble_engine("cpu")
+    kernel_ops = fp64_ops(compiled_text(kernel, kernel.signatures[0]))
+    facts["ns_per_division"] = division_ns()
+    probe_ops = fp64_ops(compiled_text(_divide_rows, _divide_rows.signatures[0]))
+    facts["divisions_per_kick"] = divisions_per_kick()
+    print(
+        f"0. machine: {facts['cpu']}, {facts['logical_cores']} logical cores, "
+        f"{numba.get_num_threads()} numba threads; vector extensions "
+        f"({facts['extensions_from']}): {' '.join(facts['extensions']) or 'none'} "
+        f"(of {' '.join(VECTOR_FLAGS)})\n"
+        f"   numba compiles for {target_label(facts)}\n"
+        f"   tile kernel (ensemble_kernel with period_of_tile inlined, its assembly): "
+        f"{vector_summary(kernel_ops)}\n"
+        f"   FP64 division throughput, {numba.get_num_threads()} threads at once: "
+        f"{facts['ns_per_division']:.3f} ns per division (probe {vector_summary(probe_ops)})\n"
+        f"   divisions per kick-lane (LLVM IR of model.force): {facts['divisions_per_kick']}"
+    )
+    return facts
 
 
 def one_period_error(steps: int, rk4: bool, sample: int = 24) -> float:
@@ -65,7 +228,9 @@ def _rk4_state(p: Params, x: float, v: float, steps: int) -> tuple[float, float]
     return float(z[0]), float(z[1])
 
 
-def scan_bench(grid: int, periods: int, N: int, N_rk4: int, scipy_sample: int) -> bool:
+def scan_bench(
+    grid: int, periods: int, N: int, N_rk4: int, scipy_sample: int, machine: dict
+) -> bool:
     p = SECTION4
     xg, vg = np.meshgrid(np.linspace(-0.4, 0.55, grid), np.linspace(-0.4, 0.4, grid))
     x0, v0 = xg.ravel(), vg.ravel()
@@ -124,11 +289,39 @@ def scan_bench(grid: int, periods: int, N: int, N_rk4: int, scipy_sample: int) -
         f"{work / t_scan / 1e9:.2f} G trajectory-steps/s"
     )
     print(f"   bounded fraction: scan {frac_scan:.4f}, RK4 {frac_rk4:.4f}")
+    print(f"   kernels compiled for {target_label(machine)}")
+    engine_cost(res, t_scan, machine)
     return (
         r_rk4 >= FLOOR_RK4
         and r_sp >= FLOOR_SCIPY
         and abs(frac_scan - frac_rk4) <= FLOOR_FRACTION
         and err_scan <= err_rk4
+    )
+
+
+def integrated_periods(res) -> int:
+    """The trajectory-periods that the tile kernel integrated for ``res`` (a ``ScanResult``): a
+    start runs to the end of the period in which it is labelled, then leaves its tile, so
+    exit_period periods; all of them if it has not left; none if labelled at t = 0."""
+    return int(np.where(res.exit_period < 0, res.periods, res.exit_period).sum())
+
+
+def engine_cost(res, t_scan: float, machine: dict) -> None:
+    """The cost of ``res`` (scan's timed run, ``t_scan`` s) per trajectory-step and per
+    kick-lane, against the bound of ``machine``'s FP64 division throughput."""
+    tab = tables(res.params, res.steps_per_period, res.scheme)
+    lane_periods = integrated_periods(res)
+    kicks = tab.kick_w.size + 1  # per period: stages per step, merged, and the period's first
+    ns_step = t_scan / (lane_periods * tab.steps) * 1e9
+    ns_kick = t_scan / (lane_periods * kicks) * 1e9
+    bound = machine["ns_per_division"] * machine["divisions_per_kick"]
+    print(
+        f"   engine cost: {lane_periods} trajectory-periods integrated (finished lanes leave "
+        f"their tile), {tab.stages} kicks per step ({res.scheme} table) + 1 per period: "
+        f"{ns_step:.2f} ns per trajectory-step, {ns_kick:.3f} ns per kick-lane\n"
+        f"   FP64 division bound: {machine['ns_per_division']:.3f} ns x "
+        f"{machine['divisions_per_kick']} per kick-lane = {bound:.3f} ns; "
+        f"measured/bound {ns_kick / bound:.1f}x"
     )
 
 
@@ -266,10 +459,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--skip", nargs="*", default=[], choices=["scan", "basins", "atlas", "widgets", "early"]
     )
+    ap.add_argument(
+        "--emulate-avx2",
+        action="store_true",
+        help="rerun with NUMBA_CPU_NAME=haswell NUMBA_CPU_FEATURES='' (an AVX2 target)",
+    )
     args = ap.parse_args(argv)
+    if args.emulate_avx2 and any(os.environ.get(k) != v for k, v in AVX2_TARGET.items()):
+        argv = sys.argv[1:] if argv is None else argv
+        cmd = [sys.executable, "-m", __spec__.name, *argv]
+        os.execve(sys.executable, cmd, {**os.environ, **AVX2_TARGET})
     ok = True
+    machine = machine_bench(args.steps)
     if "scan" not in args.skip:
-        ok &= scan_bench(args.grid, args.periods, args.steps, args.rk4_steps, args.scipy_sample)
+        ok &= scan_bench(
+            args.grid, args.periods, args.steps, args.rk4_steps, args.scipy_sample, machine
+        )
     if "basins" not in args.skip:
         ok &= basin_bench(args.grid, args.basin_periods, args.steps)
     if "early" not in args.skip:

@@ -1,5 +1,5 @@
 """The figures of notebook 08 (beyond the paper: regular, chaotic or pull-in), each from the
-result objects of ``pullin.chaos``: the label maps, the bracket of the forever-bounded fraction
+result objects of ``pullin.chaos``: the label maps, the bracket (regular and bounded fractions)
 against the horizon, the rotation-number map with the orbit finder's chains, and the
 standard-map validation."""
 
@@ -68,9 +68,9 @@ def chaos_maps(maps: dict, title: str) -> plt.Figure:
 
 
 def chaos_bracket(table: dict, main_omega: float) -> plt.Figure:
-    """Per omega: the regular fraction (a lower bound of the forever-bounded fraction) and the
-    bounded fraction at the horizon (an upper bound) against the horizon; the chaotic and
-    undecided fractions beside it."""
+    """Per omega: the regular fraction (an estimate from below of the fraction bounded forever,
+    not a bound) and the bounded fraction at the horizon (an upper bound) against the horizon;
+    the chaotic and undecided fractions beside it."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9.5, 3.6))
     omega = np.asarray(table["omega"])
     grid = np.asarray(table["grid"])
@@ -87,7 +87,7 @@ def chaos_bracket(table: dict, main_omega: float) -> plt.Figure:
         ax2.semilogx(h, table["undecided"][sel], "v:", ms=3, **style)
     ax.set_xlabel("horizon N (periods)")
     ax.set_ylabel("fraction of the grid")
-    ax.set_title("bounded at N (o, upper bound) and regular at N (s, lower bound)")
+    ax.set_title("bounded at N (o, upper bound) and regular at N (s, estimate)")
     ax.legend(fontsize=6)
     ax2.set_xlabel("horizon N (periods)")
     ax2.set_title("chaotic (^) and undecided (v) at N")

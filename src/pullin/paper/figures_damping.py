@@ -83,7 +83,7 @@ def damping_fold_curves(
     curves: dict[int, tuple[np.ndarray, np.ndarray]], paper: dict, branch3: Branch, end3: Fold
 ) -> plt.Figure:
     """The folds c*(omega) of the 3T and 4T families, and the conservative 3T branch in omega
-    up to where it meets the central T orbit."""
+    through its fold ``end3``, where the elliptic and the hyperbolic 3T orbits meet."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9, 3.4))
     for n, style in ((3, "o-"), (4, "s-")):
         omegas, c_fold = curves[n]
@@ -110,7 +110,7 @@ def damping_fold_curves(
         color=STABILITY_COLORS[False],
         label="3T hyperbolic",
     )
-    ax2.plot([end3.value], [end3.point[0]], "ko", ms=4, label="meets the T orbit (1:3)")
+    ax2.plot([end3.value], [end3.point[0]], "ko", ms=4, label="fold: the two 3T orbits meet")
     ax2.set_xlabel(r"$\omega$ (c = 0)")
     ax2.set_ylabel("x of the 3T point on v = 0")
     ax2.legend(fontsize=7)
@@ -161,7 +161,7 @@ def integrity_erosion(profile: ErosionProfile, omegas, f_exist: float) -> plt.Fi
 
 
 def safety_atlas(atlas: dict, omegas, fs, f_exist: float, grid: int, periods: int) -> plt.Figure:
-    """The safe fraction, its integrity factor and its regular fraction (bounded forever) over
+    """The safe fraction, its integrity factor and its regular fraction (REGULAR label) over
     (omega, f), with the existence bound; tiles without a central T orbit (no rotation, so no
     regular set) are grey."""
     fig, axes = plt.subplots(1, 3, figsize=(14, 3.8), sharey=True, layout="constrained")

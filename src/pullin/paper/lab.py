@@ -118,7 +118,7 @@ def amplitude_view(*, profile: str = "paper"):
         p,
         _model(p),
         "amplitude",
-        "pullin.integrate",
+        "pullin.chaos.early" if p["stop_regular"] else "pullin.integrate",
         N=p["steps_per_period"],
         stop=p["stop_regular"],
     )

@@ -130,7 +130,7 @@ class NotebookConfig(types.SimpleNamespace):
     @contextlib.contextmanager
     def requires(self, what: str) -> Iterator[None]:
         """A block whose failure (an orbit not found, a bad value) is a failed premise."""
-        from ..orbits.shooting import OrbitNotFound
+        from ..errors import OrbitNotFound
 
         try:
             yield

@@ -40,8 +40,16 @@ TOLERANCES: dict[str, Tolerance] = {
     "3T_rotation": Tolerance(3e-5, "d128 = 5e-6: the tangent map loses order at the kink"),
     "3T_multiplier": Tolerance(1e-3, "d128 = 3e-5 relative", True),
     "fold": Tolerance(2e-4, "4 significant digits published; d128 7e-8 to 9e-5", True),
-    "fold_10T": Tolerance(5e-4, "4 significant digits published; d128 = 2.7e-4", True),
-    "orbit_end": Tolerance(1e-5, "the fold point is step-converged to 1e-6"),
+    # the published c* of section 4's table: the fold at 2N, whose step-error estimate
+    # |c(N) - c(2N)| (column c_fold_error) N = 2048 confirms with a margin of 6 or more
+    "fold_2N": Tolerance(
+        3e-4, "c* at 2N: its step-error estimate is 7e-8 (3T) to 2.7e-4 (10T) relative", True
+    ),
+    "orbit_end": Tolerance(
+        1e-5,
+        "the 3T fold in omega moves by 5e-13 from N = 128 to 1024 (DOP853: 5e-13); a fold "
+        "point in c is reproducible to 1e-9 (its step error, 3e-6 to 3e-4, is the map's at N)",
+    ),
     # section 4: ensembles (labels in the chaotic layer flip under any perturbation)
     "bounded_fraction_40": Tolerance(5 / 1600, "N = 128 -> 256 flips 3 of 1600 labels"),
     "basin_fraction_30": Tolerance(3 / 900, "N 128 -> 256 moves no label; N = 64 one"),

@@ -299,7 +299,8 @@ def _normalise(path: Path) -> None:
 def other_target() -> dict[str, str]:
     """The environment of another machine of this one's kind, for ``reproduce(emulate=True)``:
     numba compiled for another CPU (``haswell``, AVX2 and FMA, where the host has AVX-512;
-    else ``generic``, no AVX or FMA at all) with its own cache, numpy's SIMD dispatch narrowed
+    else ``generic``, no AVX or FMA at all; ``NUMBA_CPU_FEATURES`` empty, so that LLVM gets
+    that CPU's features and not the host's) with its own cache, numpy's SIMD dispatch narrowed
     (``NPY_DISABLE_CPU_FEATURES``: the AVX-512 groups on an AVX-512 host, else every
     dispatched group this CPU has) and glibc's libm without its FMA variants of exp, log, pow,
     sin and cos (``GLIBC_TUNABLES``), which move their results by an ulp as another CPU's
@@ -314,6 +315,8 @@ def other_target() -> dict[str, str]:
     disabled = [f for f in __cpu_dispatch__ if __cpu_features__.get(f) and f not in keep]
     return {
         "NUMBA_CPU_NAME": "haswell" if avx512 else "generic",
+        # the CPU's own features: unset, numba hands LLVM the host's (AVX-512 included)
+        "NUMBA_CPU_FEATURES": "",
         "NPY_DISABLE_CPU_FEATURES": " ".join(disabled),
         "GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA",
     }

@@ -6,9 +6,9 @@ written with the significant digits whose last unit is at most tol/10, an absolu
 decimals whose last unit is at most tol/10. So the rounding noise of another CPU (about 1e-10
 relative: numpy's SIMD dispatch, see the README) sits far below the last written digit, and
 ``make reproduce`` compares each cell within the column's tolerance. Residuals are written as an
-upper bound (the next power of ten) and compared against the limit they certify; parameters,
-labels and counts are written exactly. Values that vanish by symmetry come out as 0 in an
-absolute column (a test checks the symmetry).
+upper bound (the next power of ten) and compared against the limit they must stay below;
+parameters, labels and counts are written exactly. Values that vanish by symmetry come out as 0
+in an absolute column (a test checks the symmetry).
 
 ``Outputs.table`` refuses a column this schema does not name: every committed number has its
 digits and its tolerance written down here."""
@@ -157,8 +157,11 @@ ATLAS_REGULAR = share(TOLERANCES["atlas_regular_fraction"].tolerance, "pin atlas
 # rounding noise (1e-10) and above every digit the notebooks print or plot
 UNPINNED = relative(1e-6, "no pin of its own: 8 digits, above every printed or plotted digit")
 UNPINNED_COORDINATE = absolute(1e-7, "no pin of its own: 8 decimals of a phase-space coordinate")
-RESIDUAL = bound(1e-9, "a Newton or return residual: certified below 1e-9")
-ROUNDOFF = bound(1e-12, "a rounding-level difference: certified below 1e-12")
+RESIDUAL = bound(1e-9, "a Newton or return residual: computed below 1e-9")
+# |c(N) - c(2N)| of a fold (orbits.SteppedFold): each c is reproducible to 1e-9 relative from
+# any start (3T: 5e-11), below 1e-3 of every row's estimate
+FOLD_ERROR = relative(1e-1, "an error estimate |c(N) - c(2N)|, reproducible to 1e-2: 3 digits")
+ROUNDOFF = bound(1e-12, "a rounding-level difference: computed below 1e-12")
 STEP_CHECK = {
     "quantity": LABEL,
     "steps_per_period": GIVEN,
@@ -306,20 +309,23 @@ SCHEMA: dict[str, dict[str, Column]] = {
         "omega": GIVEN,
         "period": GIVEN,
         "c_paper": GIVEN,
-        "c_fold": pinned("fold_10T", "the 10T row's; the other rows' pin is 2e-4"),
+        "c_fold": pinned("fold_2N", "the 10T row's; each row's own is c_fold_error"),
+        "c_fold_error": FOLD_ERROR,
         "c_procedure": relative(1e-2, "a point of a logarithmic damping grid of ratio 1.02"),
     },
     "damping_threshold_checks": {
         "omega": GIVEN,
         "period": GIVEN,
         "c_paper": GIVEN,
-        "c_fold": pinned("fold_10T", "the 10T row's; the other rows' pin is 2e-4"),
+        "c_fold": pinned("fold_2N", "the 10T row's; each row's own is c_fold_error"),
+        "c_fold_error": FOLD_ERROR,
         "c_procedure": relative(1e-2, "a point of a logarithmic damping grid of ratio 1.02"),
         "c_procedure_finite_horizon": relative(1e-2, "a point of the same damping grid"),
         "procedure_horizon": GIVEN,
         "c_procedure_strict": relative(1e-2, "a point of the same damping grid"),
         "strict_periods_max": count(1e-2, "a settling time in periods"),
-        "c_fold_2N": pinned("fold_10T", "the 10T row's; the other rows' pin is 2e-4"),
+        "c_fold_N": relative(1e-6, "the fold of the map at N, reproducible to 1e-8: 8 digits"),
+        "c_fold_4N": relative(1e-6, "the fold of the map at 4N, reproducible to 1e-8: 8 digits"),
         "fold_x": pinned("orbit_end"),
         "fold_v": pinned("orbit_end"),
         "fold_residual": RESIDUAL,
@@ -331,7 +337,15 @@ SCHEMA: dict[str, dict[str, Column]] = {
     },
     "damping_vs_period": {
         "period": GIVEN,
-        "c_fold": pinned("fold_10T", "the pin of the longest tabulated period"),
+        # the folds below 1e-7 (11T, 15T, 19T) cannot be refined at 2N and 4N: critical_damping
+        # at 2N moves them by +15 % (15T), -41 % and -65 % (19T; at 4N by factors of 19 and
+        # 115) or finds none (11T)
+        "c_fold": relative(
+            0.5,
+            "c* at N: above 1e-5 to 2.7e-4 (c_fold_error), below 1e-7 not step-converged (no "
+            "c_fold_error): 3 digits, as the log-log study of c* against n needs",
+        ),
+        "c_fold_error": FOLD_ERROR,
         "x": pinned("orbit_end"),
         "v": pinned("orbit_end", "0 on the symmetry line v = 0"),
         "floquet_rotation": pinned("3T_rotation"),

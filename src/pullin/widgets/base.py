@@ -17,8 +17,9 @@ import traitlets
 from ipympl.backend_nbagg import Canvas, FigureManager
 from matplotlib.figure import Figure
 
+from ..errors import OrbitNotFound
 from ..model import Params
-from ..orbits.shooting import OrbitNotFound, PeriodicOrbit
+from ..orbits.shooting import PeriodicOrbit
 from ..plotting import STYLE
 
 DEBOUNCE_SECONDS = 0.15  # quiet time after the last control change before a redraw

@@ -14,10 +14,11 @@ from matplotlib.widgets import RectangleSelector
 
 from ..basins import AttractorMapper, BasinResult, attractor
 from ..chaos.classify import Chaos, ChaosResult, classify
+from ..errors import OrbitNotFound
 from ..fates import Fate
 from ..integrate.ensemble import ScanResult, scan, section_orbits
 from ..model import Params
-from ..orbits.shooting import OrbitNotFound, find_orbit
+from ..orbits.shooting import find_orbit
 from ..plotting import CHAOS_COLORS, FATE_COLORS, basin_colors
 from .base import CachedView, Explorer, Recent, model_sliders, slider
 

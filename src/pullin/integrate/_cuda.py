@@ -2,7 +2,7 @@
 mapper with ``backend="cuda"``.
 
 One thread integrates one start with the tables and fate rules of the CPU kernel
-(``kernels.period_of_tile``): the same kicks and drifts in the same order, the fates of
+(``_kernels.period_of_tile``): the same kicks and drifts in the same order, the fates of
 ``pullin.fates.fate_code`` at every step end, the amplitude max |min(x, 1)| and the step of a
 label. A thread whose trajectory is labelled stops at once (its section state stays the last
 one before its fate, as on the CPU). The kick and drift tables are copied into the block's
@@ -38,10 +38,10 @@ from collections.abc import Callable
 import numpy as np
 from numba import float64
 
+from ..errors import CudaUnavailable
 from ..fates import fate_code
 from ..model import force
-from .ensemble import CudaUnavailable
-from .kernels import TILE
+from ._kernels import TILE
 
 try:  # the simulator finds the kernels' ``cuda`` among their globals: a module-level import
     from numba import cuda
@@ -197,7 +197,7 @@ def build(wrap: bool = False) -> tuple:
     fate_d = device_function(fate_code, ops, device)
 
     def run(i, x, v, amp, fate, when, n_periods, period0, steps, par, kw, kV2, dg, de):
-        """Start i over n_periods (``kernels.period_of_tile`` for one lane, same operations);
+        """Start i over n_periods (``_kernels.period_of_tile`` for one lane, same operations);
         returns at its label, leaving the last section state before it. ``par``: kick0_w,
         kick0_V2, alpha, cubic and the packed fate rule."""
         k0w, k0V2, alpha, cubic = par[0], par[1], par[2], par[3]
@@ -308,7 +308,7 @@ def cuda_ensemble(
     *,
     shared_bytes=SHARED_BYTES,
 ) -> None:
-    """``kernels.ensemble_kernel`` on the GPU, with its arguments and semantics: advance the
+    """``_kernels.ensemble_kernel`` on the GPU, with its arguments and semantics: advance the
     trajectories ``active`` by n_periods, in place (x, v: section states, a trajectory that dies
     keeps its last one; amp; fate codes and the step numbers ``when`` of the labels). ``tile``
     is the number of threads per block. ``record`` (section states) is not supported: a

@@ -1,22 +1,27 @@
-"""The numba kernels of ``pullin.chaos``, in the tile style of ``pullin.integrate.kernels``:
+"""The numba kernels of ``pullin.chaos``, in the tile style of ``pullin.integrate._kernels``:
 tiles of trajectories in parallel, branch-free lane loops, finished lanes leave their tile at
 the end of each period.
 
 The kernel streams, per start and per checkpoint of the ladder, the weighted Birkhoff sums of
 two observables: x at the section times and the rotation increment about the central T point
 z* = (x*, v*) (no orbit is stored). The increment is arg(z_{k+1} - z*) - arg(z_k - z*), arg
-measured clockwise (the flow turns clockwise in the (x, v) plane), wrapped to [0, 1) turns.
-That wrap is the exact lift: over a period the angle of z(t) - z*(t), followed along the T
-orbit's path at every step, advances by 0.44-0.72 turns for every start of Fig. 3's 60 x 60 grid
+measured clockwise (the flow turns clockwise in the (x, v) plane), wrapped to [0, 1) turns: its
+WB average is the rotation number of the map about z* modulo 1. The section points alone
+cannot see the whole turns the angle of z(t) - z*(t) makes within a period, and the kernel
+counts none (its period loop is ``scan``'s ``period_of_tile``, unchanged); ``rotation_lift``
+(``classify``) follows that angle at every step. Where it advances by less than one turn per
+period the wrap is the lift: by 0.44-0.72 turns for every start of Fig. 3's 60 x 60 grid
 bounded over 1000 periods at omega = 1.3, and by 0.42-0.78 turns at omega = 1.2, 1.25 and 1.35
-(30 x 30 grids, 300 periods; tests/test_chaos.py checks a few), never by 0 or 1, so the section
-points alone determine it, with no per-step winding count. (A wrap to (-1/2, 1/2] instead would
-break the observable on 4 % of the starts, those whose increments cross 1/2.)
+(30 x 30 grids, 300 periods; tests/test_chaos.py checks a few), never by 0 or 1. At omega = 0.6
+it advances by 1.36-1.53 turns on average (the REGULAR starts of a 12 x 12 grid of Fig. 3's
+domain; tests/test_chaos.py checks two against DOP853), and the rotation numbers are one less.
+(A wrap to (-1/2, 1/2] instead would break the observable on 4 % of the starts at omega = 1.3,
+those whose increments cross 1/2.)
 
 One kernel, ``birkhoff_kernel``, serves ``classify`` (with one deviation vector per start,
 carried through the tangent map of the same splitting: MEGNO and the FTLE) and
 ``scan_until_regular`` (with the stop rule instead); it advances its tiles with
-``integrate.kernels.period_of_tile``, so the trajectories are ``scan``'s bit for bit.
+``integrate._kernels.period_of_tile``, so the trajectories are ``scan``'s bit for bit.
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..integrate.kernels import period_of_tile
+from ..integrate._kernels import period_of_tile
 from .birkhoff import digits_of, locked_denominator, max_gap
 
 TWO_PI = 2.0 * math.pi
@@ -35,8 +40,8 @@ STOPPED = 9.0  # the lane code of a start stopped as regular (not a Fate: it sta
 
 @njit(cache=True, inline="always")
 def _increments(xl, vl, thl, rl, m, center):
-    """The rotation increment of each lane over the period just done (turns, in [0, 1)) into
-    rl, and its new section angle into thl."""
+    """The rotation increment of each lane over the period just done (turns, modulo 1: in
+    [0, 1)) into rl, and its new section angle into thl."""
     xs, vs = center
     for j in range(m):
         th = math.atan2(vs - vl[j], xl[j] - xs)
@@ -69,31 +74,28 @@ def _accumulate(accl, xl, rl, m, per, j0, halves, wtab):
 
 
 @njit(cache=True, inline="always")
-def may_stop(rot, dig, dig_rot, spread, q0, q1, q2, q3, per, crit):
-    """The stop test of a start that passed the digits test at checkpoint ``per`` (crit: see
-    ``early.criteria``): the resonance guard; for an island orbit (rotation locked to p/q with
-    q < crit[2]) the quarter test at crit[9] and, if crit[10], no monotone trend of the quarter
-    maxima; for the others the quarter test at crit[1] and the gap test (crit[8] > 0)."""
-    q = locked_denominator(rot, dig_rot, int(crit[3]), crit[4], crit[5])
-    if q >= crit[2]:
+def may_stop(rot, dig_rot, spread, q0, q1, q2, q3, per, crit):
+    """The stop test of a start that passed the digits test at checkpoint ``per`` (crit: the
+    stop rule, ``early.StopRule.packed``): the resonance guard; for an island orbit (rotation
+    locked to p/q with q < crit.q_lo) the quarter test at crit.island_spread and no monotone
+    trend of the quarter maxima; for the others the quarter test at crit.spread and the gap
+    test (crit.gap > 0, at rot and rot +- crit.lock_factor 10^-dig_rot)."""
+    q = locked_denominator(rot, dig_rot, crit.q_hi, crit.lock_factor, crit.lock_floor)
+    if q >= crit.q_lo:
         return False  # near a high-order chain: sticky
     if q > 0:  # an island torus of a low-order chain: its own rotation is unknown here
-        if spread > crit[9] or dig <= crit[13]:
+        if spread > crit.island_spread:
             return False
-        up = q0 < q1 and q1 < q2 and q2 < q3
-        down = q0 > q1 and q1 > q2 and q2 > q3
-        return not (crit[10] != 0.0 and (up or down))
-    if spread > crit[1]:
-        return False
-    if crit[8] > 0.0:
-        d = crit[11] * 10.0 ** (-dig_rot)
-        g = max(max_gap(rot - d, per), max(max_gap(rot, per), max_gap(rot + d, per)))
-        if g > crit[8]:
-            return False
-    if crit[12] != 0.0:
         up = q0 < q1 and q1 < q2 and q2 < q3
         down = q0 > q1 and q1 > q2 and q2 > q3
         return not (up or down)
+    if spread > crit.spread:
+        return False
+    if crit.gap > 0.0:
+        d = crit.lock_factor * 10.0 ** (-dig_rot)
+        g = max(max_gap(rot - d, per), max(max_gap(rot, per), max_gap(rot + d, per)))
+        if g > crit.gap:
+            return False
     return True
 
 
@@ -107,12 +109,12 @@ def birkhoff_kernel(
 
     ``classify`` passes tan (n, 5: the deviation (a, b), sum ln d_k, sum k ln d_k, sum Y(k))
     and out (n, H, 5): at the checkpoint of horizon 2 halves[jj], out[i, jj] receives dig_x,
-    dig_rot, the rotation number, MEGNO <Y> and the FTLE (per period).
-    ``scan_until_regular`` passes the stop rule crit (``early.criteria``), qmax (n, H, 4: the
+    dig_rot, the rotation number (modulo 1), MEGNO <Y> and the FTLE (per period).
+    ``scan_until_regular`` passes the stop rule crit (``early.StopRule.packed``), qmax (n, H, 4: the
     largest |x| of each quarter of each checkpoint's horizon), history, stop and info: at a
     checkpoint a start stops (stop[i] = that period, fate BOUNDED, x, v its section state there)
-    when min(dig_x, dig_rot) > crit[0] there and at the previous checkpoints that the bits of
-    crit[7] ask for (``history`` holds each start's bits), the horizon is >= crit[6] and
+    when min(dig_x, dig_rot) > crit.digits there and at the previous checkpoints that the bits
+    of crit.persist ask for (``history`` holds each start's bits), the horizon is >= crit.first and
     ``may_stop`` agrees; info[i]: digits, rotation number, quarter spread and the four quarter
     maxima at the stop. tan = out = None switch the first part off, crit = qmax = history =
     stop = info = None the second (numba compiles a version without it).
@@ -222,13 +224,13 @@ def birkhoff_kernel(
                     if crit is None:
                         continue
                     dig = min(dx, dr)
-                    bits = (okl[j] << 1) | (1 if dig > crit[0] else 0)
+                    bits = (okl[j] << 1) | (1 if dig > crit.digits else 0)
                     okl[j] = bits
-                    mask = np.int64(crit[7])
-                    if (bits & mask) == mask and per >= crit[6]:
+                    mask = crit.persist
+                    if (bits & mask) == mask and per >= crit.first:
                         q0, q1, q2, q3 = ql[jj, 0, j], ql[jj, 1, j], ql[jj, 2, j], ql[jj, 3, j]
                         spread = ampl[j] - min(min(q0, q1), min(q2, q3))
-                        if may_stop(rot, dig, dr, spread, q0, q1, q2, q3, per, crit):
+                        if may_stop(rot, dr, spread, q0, q1, q2, q3, per, crit):
                             code[j] = STOPPED
                             stop[gi] = per
                             info[gi, 0] = dig

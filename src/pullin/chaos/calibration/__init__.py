@@ -1,0 +1,5 @@
+"""The scripts behind ``CALIBRATION.md``, kept so that its numbers can be regenerated.
+
+``early_stop``  ``scan_until_regular`` against the full-horizon ``scan`` at the parameter
+                points of the validated box (CALIBRATION.md section 7)
+"""
