@@ -56,7 +56,7 @@ import numpy as np
 
 from pullin import Fate, Params, central_orbit, scan, symmetric_orbits
 from pullin.cache import cached_result
-from pullin.chaos import compare_early_termination, scan_until_regular
+from pullin.chaos import check_validated, compare_early_termination, scan_until_regular
 from pullin.paper import figures_maps as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.paper.pins import TOLERANCES
@@ -82,6 +82,9 @@ out = Outputs(
     + (["amplitude_early_termination"] if cfg.stop_regular else []),
 )
 p = Params(alpha=cfg.alpha, Vd=cfg.Vd, f=cfg.f, omega=cfg.omega)
+if cfg.stop_regular:
+    with cfg.requires("stop_regular (set it to false outside the box)"):
+        check_validated(p, cfg.periods)
 
 
 def amplitude_scan(n, periods, N, stop_regular=False):

@@ -145,17 +145,27 @@ def test_a_bad_parameter_stops_the_run_naming_key_and_file(tmp_path, changes, me
 
 
 @pytest.mark.parametrize(
-    ("f", "message"),
+    ("f", "stop_regular", "message"),
     [
-        (10.0, r"at alpha = 0\.5, Vd = 0\.01, f = 10\.0, omega = 1\.3: every start"),
-        (5.0, r"at alpha = 0\.5, Vd = 0\.01, f = 5\.0, omega = 1\.3: every start"),
+        (10.0, False, r"at alpha = 0\.5, Vd = 0\.01, f = 10\.0, omega = 1\.3: every start"),
+        (5.0, False, r"at alpha = 0\.5, Vd = 0\.01, f = 5\.0, omega = 1\.3: every start"),
+        (5.0, True, r"f = 5\.0, omega = 1\.3: stop_regular .* failed: .*0\.05 <= f <= 0\.45"),
     ],
 )
-def test_a_failed_premise_stops_the_notebook_without_a_figure(tmp_path, f, message):
+def test_a_failed_premise_stops_the_notebook_without_a_figure(tmp_path, f, stop_regular, message):
     """f = 10 crashed notebook 04 in its fifth cell with an OrbitNotFound naming no key, and
     f = 5 exited 0 with an all-white map and a 'T-periodic point' at x = -2.78: both now stop
-    at the premise, naming the file and the values, with no figure written."""
-    err, bad = _run_with(tmp_path, "04_amplitudes", f=f, grid=12, periods=20, horizons=[10, 20])
+    at the premise, naming the file and the values, with no figure written; so does the early
+    stop outside the box it was validated in, naming the box."""
+    err, bad = _run_with(
+        tmp_path,
+        "04_amplitudes",
+        f=f,
+        stop_regular=stop_regular,
+        grid=12,
+        periods=20,
+        horizons=[10, 20],
+    )
     assert err.ename == "PremiseError" and str(bad) in err.evalue
     assert re.search(message, err.evalue), err.evalue
 

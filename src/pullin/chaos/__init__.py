@@ -15,8 +15,8 @@ the fraction bounded forever from below; the finite-horizon bounded fraction bou
                ESCAPED, UNDECIDED) at every checkpoint, digits, MEGNO, FTLE, rotation number
                (modulo 1); ``rotation_lift``: the rotation number with its whole turns
 ``early``      ``scan_until_regular``: ``scan`` that stops starts once regular (``RegularStops``,
-               ``StopRule``; in a validated box of parameters only), ``compare_early_termination``
-               (wall-time ratio, worst amplitude difference)
+               ``StopRule``; in the validated box of ``check_validated`` only),
+               ``compare_early_termination`` (wall-time ratio, worst amplitude difference)
 ``standard``   the Chirikov standard map with its tangent, for validation
 ``_kernels``   (private) the numba kernels (the tile style of ``pullin.integrate._kernels``)
 
@@ -38,6 +38,7 @@ from .early import (
     EarlyTerminationCheck,
     RegularStops,
     StopRule,
+    check_validated,
     compare_early_termination,
     scan_until_regular,
 )
@@ -56,6 +57,7 @@ __all__ = [
     "StandardIndicators",
     "StopRule",
     "WBDigits",
+    "check_validated",
     "circle_start",
     "classify",
     "compare_early_termination",
