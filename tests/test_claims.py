@@ -136,6 +136,15 @@ def _procedure_off(key: str, n: int, omega: float) -> float:
     return 100 * abs(1 / _paper_over(key, n, omega) - 1)
 
 
+def _procedure_against_the_paper() -> tuple[float, float, float]:
+    """The procedure's c* off the paper's (%): 3T at omega = 1.3 and 1.21, 4T read strictly."""
+    return (
+        _procedure_off("c_procedure", 3, 1.3),
+        _procedure_off("c_procedure", 3, 1.21),
+        _procedure_off("c_procedure_strict", 4, 1.21),
+    )
+
+
 def _paper_over_fold() -> np.ndarray:
     t = table("damping_thresholds")
     return t["c_paper"] / t["c_fold"]
@@ -302,11 +311,7 @@ CLAIMS: list[Claim] = [
         README,
         r"procedure reproduces 3T \(within (\d+) % at omega = 1\.3, (\d+) % at 1\.21\) and, "
         r"read strictly, 4T \((\d+) %\)",
-        lambda: (
-            _procedure_off("c_procedure", 3, 1.3),
-            _procedure_off("c_procedure", 3, 1.21),
-            _procedure_off("c_procedure_strict", 4, 1.21),
-        ),
+        _procedure_against_the_paper,
     ),
     Claim(
         "7T and 10T against the paper (README)",
@@ -497,11 +502,7 @@ CLAIMS: list[Claim] = [
         NB06,
         r"(?s)paper's 3T values at omega = 1\.3 \((\d+) % off\) and 1\.21 \((\d+) %\);.*? the "
         r"paper's 4T value \((\d+) %\)",
-        lambda: (
-            _procedure_off("c_procedure", 3, 1.3),
-            _procedure_off("c_procedure", 3, 1.21),
-            _procedure_off("c_procedure_strict", 4, 1.21),
-        ),
+        _procedure_against_the_paper,
     ),
     Claim(
         "7T and 10T against the paper (06)",
