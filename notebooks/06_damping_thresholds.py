@@ -59,7 +59,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from pullin import Params, central_orbit, continue_orbit, critical_damping, symmetric_orbits
-from pullin.orbits import damping_threshold, damping_vs_period, fold_curve
+from pullin.orbits import bifurcation_curve, damping_threshold, damping_vs_period
 from pullin.paper import figures_damping as figures
 from pullin.paper.notebook import Outputs, check_parameters
 from pullin.plotting import apply_style
@@ -234,10 +234,10 @@ out.figure(figures.damping_vs_period(study, PAPER, cfg.study_omega), "damping_vs
 # What sets c* is how strongly the resonance is forced, i.e. the width of its island chain.
 
 # %% [markdown]
-# ## Fold curves c*(omega), and the end of the 3T orbit
+# ## Bifurcation curves c*(omega), and the end of the 3T orbit
 #
 # The fold is followed in omega from its value at omega = `study_omega` over `fold_range`
-# (Newton on the augmented system at each omega, from the previous fold, `fold_curve`): the
+# (Newton on the augmented system at each omega, from the previous fold, `bifurcation_curve`): the
 # damping above which the 3T or 4T orbit is gone, as a function of the forcing frequency.
 # Separately, the conservative 3T orbit is continued in omega at c = 0 to see where and how it
 # ends.
@@ -249,10 +249,9 @@ for n in (3, 4):
     (orbit,) = families[cfg.study_omega, n]
     start = critical_damping(section4(cfg.study_omega), n, orbit.points[0], steps_per_period=N)
     for stop in cfg.fold_range:
-        curve = fold_curve(start, stop, step=step)
-        table += [
-            (n, w, fd.value, *fd.point) for w, fd in zip(curve.omegas, curve.folds, strict=True)
-        ]
+        curve = bifurcation_curve(start, stop, step=step)
+        pairs = zip(curve.stations, curve.bifurcations, strict=True)
+        table += [(n, w, fd.value, *fd.point) for w, fd in pairs]
 table = np.unique(np.array(table), axis=0)  # omega = study_omega is in both directions
 for n in (3, 4):
     sel = table[:, 0] == n
@@ -290,7 +289,7 @@ print(
     f"{resonance:.5f}, {end3.value - resonance:.1e} below"
 )
 # the fold joins the elliptic and the hyperbolic 3T orbits away from the T orbit, above the
-# T orbit's 1:3 resonance (which solves the fold system too, and which locate_fold deflates)
+# T orbit's 1:3 resonance (which solves the fold system too, and which locate_bifurcation deflates)
 assert {"ELLIPTIC", "HYPERBOLIC"} <= {k.name for k in branch3.kinds}
 assert gap > 0.01 and end3.value > resonance, "the fold found is the T orbit's 1:3 resonance"
 out.figure(figures.damping_fold_curves(curves, PAPER, branch3, end3), "damping_fold_curves")
@@ -303,7 +302,7 @@ out.figure(figures.damping_fold_curves(curves, PAPER, branch3, end3), "damping_f
 # resonance: the T orbit's Floquet rotation number passes 1/3 at omega = 1.37958, just below
 # the fold, where the hyperbolic 3T orbit passes through the T orbit without a bifurcation of
 # its own (tr DP = -1, so DP^3 = I: the T orbit solves the fold system there too, and
-# `locate_fold` deflates it). The fold curve c*(omega) falls towards zero at the fold: near
+# `locate_bifurcation` deflates it). The fold curve c*(omega) falls towards zero at the fold: near
 # omega = 1.38 any damping kills the 3T attractor.
 # The 4T family lives only in a narrow band: its c* drops from 1.5e-4 at omega = 1.2 to
 # 2.6e-5 at omega = 1.2185, where the fold can no longer be followed.

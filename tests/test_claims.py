@@ -187,11 +187,198 @@ def _chaos(col: str, omega: float, horizon: int, grid: int) -> float:
     return cell("chaos_fractions", col, omega=omega, horizon=horizon, grid=grid)
 
 
-NB06, NB07, NB08 = (
-    f"notebooks/{n}.py" for n in ("06_damping_thresholds", "07_integrity", "08_chaos")
+def _events(c: float) -> dict:
+    """Notebook 09's located bifurcations at damping c, in the table's order (by omega)."""
+    t = table("response_events")
+    sel = np.isclose(t["c"], c)
+    return {k: np.asarray(v)[sel] for k, v in t.items()}
+
+
+def _event(c: float, kind: str, near: float) -> float:
+    e = _events(c)
+    (i,) = np.flatnonzero((e["kind"] == kind) & (np.abs(e["omega"] - near) < 5e-3))
+    return float(e["omega"][i])
+
+
+def _bands(c: float, direction: str) -> tuple:
+    """The sweep's pull-in bands as printed: a band of one omega once, else its two ends."""
+    t = table("response_sweep_bands")
+    out = []
+    for i in rows("response_sweep_bands", c=c, direction=direction):
+        lo, hi = t["omega_low"][i], t["omega_high"][i]
+        out += [lo] if lo == hi else [lo, hi]
+    return tuple(out)
+
+
+def _integrity(station: str, omega: float | None = None) -> dict:
+    t = table("response_integrity")
+    where = dict(station=station) | ({} if omega is None else dict(omega=omega))
+    (i,) = rows("response_integrity", **where)[:1]
+    return {k: v[i] for k, v in t.items()}
+
+
+def _off_branch(c: float, direction: str) -> float:
+    at = dict(c=c, direction=direction)
+    return cell("response_sweep_check", "settled_T", **at) - cell(
+        "response_sweep_check", "on_branch", **at
+    )
+
+
+def _lower_branch_gim(omega: float) -> float:
+    """The GIM at the station of smallest |X_1| at ``omega`` (the resonance's lower branch)."""
+    sel = rows("response_integrity", station="station", omega=omega)
+    t = table("response_integrity")
+    return float(t["gim"][sel[np.argmin(np.asarray(t["harmonic"])[sel])]])
+
+
+def _linear_ratios() -> np.ndarray:
+    t = table("response_linear")
+    err = np.asarray(t["relative_error"]).reshape(len(set(t["f"])), -1)
+    return err[:-1] / err[1:]
+
+
+NB06, NB07, NB08, NB09 = (
+    f"notebooks/{n}.py"
+    for n in ("06_damping_thresholds", "07_integrity", "08_chaos", "09_frequency_response")
 )
 
 CLAIMS: list[Claim] = [
+    # --- notebook 09: the frequency response ------------------------------------------------
+    Claim(
+        "omega_0",
+        README,
+        r"omega_0 = (0\.918)",
+        lambda: (cell("response_resonances", "omega_0", c=0.001, multiple=1),),
+    ),
+    Claim(
+        "primary fold (finding)",
+        README,
+        r"folds at (0\.8517) \(c = 1e-3\)",
+        lambda: (_event(0.001, "LP", 0.8517),),
+    ),
+    Claim(
+        "primary fold (section)",
+        README,
+        r"fold is at omega = (0\.8517)",
+        lambda: (_event(0.001, "LP", 0.8517),),
+    ),
+    Claim(
+        "PD bubble near 2 omega_0",
+        README,
+        r"(1\.8325)-(1\.8432)",
+        lambda: (_event(0.001, "PD", 1.8325), _event(0.001, "PD", 1.8432)),
+    ),
+    Claim(
+        "the events at c = 1e-3",
+        README,
+        r"PD (0\.2047), LP (0\.2101), LP (0\.2847), PD (0\.3373), LP (0\.3521), PD (0\.4038), "
+        r"PD (0\.4126), LP (0\.4484), PD (0\.4484), PD (0\.6111), PD (0\.6150), PD (0\.7786), "
+        r"LP (0\.8517), LP (0\.9373), PD (1\.8325), PD (1\.8432) \(omega; each multiplier "
+        r"\+-1 to (1e-7)\)",
+        lambda: (
+            *_events(0.001)["omega"],
+            Below(float(np.max(np.abs(np.abs(table("response_events")["multiplier_1"]) - 1)))),
+        ),
+    ),
+    Claim(
+        "the located multipliers",
+        README,
+        r"multiplier \+1 or -1 to (1e-7)\)",
+        lambda: (
+            Below(float(np.max(np.abs(np.abs(table("response_events")["multiplier_1"]) - 1)))),
+        ),
+    ),
+    Claim(
+        "LP and PD together at 0.4484",
+        NB09,
+        r"an LP and a PD at omega = (0\.4484) coincide",
+        lambda: ((_event(0.001, "LP", 0.4484) + _event(0.001, "PD", 0.4484)) / 2,),
+    ),
+    Claim(
+        "the small-forcing error",
+        README,
+        r"falls by (3\.4)-(4\.1) when f halves, O\(f\^2\) as derived \((1\.9e-7) to "
+        r"(1\.2e-6) at f = 0\.001\)",
+        lambda: (
+            _linear_ratios().min(),
+            _linear_ratios().max(),
+            column("response_linear", "relative_error", f=0.001).min(),
+            column("response_linear", "relative_error", f=0.001).max(),
+        ),
+    ),
+    Claim(
+        "pull-in bands, c = 1e-3",
+        README,
+        r"at c = 1e-3 up \[(0\.200), (0\.214)\], \[(0\.354), (0\.439)\], \[(0\.853), "
+        r"(0\.860)\] \(the jump off the primary fold\), down (1\.372), (0\.789), \[(0\.312), "
+        r"(0\.411)\], (0\.263), \[(0\.200), (0\.214)\]",
+        lambda: (*_bands(0.001, "up"), *_bands(0.001, "down")),
+    ),
+    Claim(
+        "pull-in bands, c = 1e-2",
+        README,
+        r"at c = 1e-2 up \[(0\.200), (0\.207)\], \[(0\.354), (0\.432)\] \(the up sweep "
+        r"crosses the primary fold without pulling in\), down (0\.789), \[(0\.312), (0\.411)\], "
+        r"(0\.270), \[(0\.200), (0\.207)\]",
+        lambda: (*_bands(0.01, "up"), *_bands(0.01, "down")),
+    ),
+    Claim(
+        "pull-in bands in the finding",
+        README,
+        r"superharmonic resonances \((0\.354)-(0\.439) up\) and at the primary fold's jump "
+        r"\((0\.853)-(0\.860) up, c = 1e-3\)",
+        lambda: _bands(0.001, "up")[2:6],
+    ),
+    Claim(
+        "sweep orbits on no branch",
+        README,
+        r"(9) and (6) \(c = 1e-3, up and down\) and (11) and (8) \(c = 1e-2\)",
+        lambda: tuple(_off_branch(c, d) for c in (0.001, 0.01) for d in ("up", "down")),
+    ),
+    Claim(
+        "integrity along the curve",
+        README,
+        r"GIM falls from (0\.279) at omega = 0\.5 to (0\.052) at 0\.8 as the resonance is "
+        r"approached; at the primary resonance's peak \(the upper branch, omega = (0\.7775), "
+        r"\|X_1\| = (0\.566)\) it is (0\.0008) with IF (0\.03) \(one grid spacing\), and next "
+        r"to its fold \(omega = (0\.8509), 1e-3 below the LP\) (0\.0004), with (21) % of the "
+        r"starts unsettled at the horizon; above the resonance \(omega 1-1\.4\) it recovers to "
+        r"(0\.23)-(0\.29)",
+        lambda: (
+            _integrity("station", 0.5)["gim"],
+            _lower_branch_gim(0.8),
+            _integrity("peak")["omega"],
+            _integrity("peak")["harmonic"],
+            _integrity("peak")["gim"],
+            _integrity("peak")["if"],
+            _integrity("fold")["omega"],
+            _integrity("fold")["gim"],
+            100 * _integrity("fold")["unsettled"],
+            min(
+                column("response_integrity", "gim", station="station", omega=w).min()
+                for w in (1.0, 1.1, 1.2, 1.3, 1.4)
+            ),
+            max(
+                column("response_integrity", "gim", station="station", omega=w).max()
+                for w in (1.0, 1.1, 1.2, 1.3, 1.4)
+            ),
+        ),
+    ),
+    Claim(
+        "integrity in the finding",
+        README,
+        r"GIM drops from (0\.279) to (0\.0008) at the resonance peak",
+        lambda: (_integrity("station", 0.5)["gim"], _integrity("peak")["gim"]),
+    ),
+    Claim(
+        "the chart's line scans",
+        README,
+        r"(18) of (18) points within one scan step \(1e-4\)",
+        lambda: (
+            sum(table("response_chart_check")["within"]),
+            len(table("response_chart_check")["within"]),
+        ),
+    ),
     # --- README, the notebooks table ------------------------------------------------------
     Claim(
         "Fig. 3 bounded share",
@@ -678,6 +865,12 @@ NOT_CHECKED: list[tuple[str, str, str]] = [
         "*",
         r"(?:within|than|by more than) 1e-3",
         "the early stop's amplitude tolerance (a parameter)",
+    ),
+    (
+        NB09 + "|" + README,
+        r"exceeds 1e5|period 1 to 1e-6|1e-3 in omega away|omegas 1e-4|within 10 % of the gap|"
+        r"within 1e-6\)|omega in 0\.2-3|0\.2-3 at c|within 15 % of omega_0",
+        "parameters of the continuation, of the sweep's check and of the line scans",
     ),
 ]
 

@@ -11,15 +11,15 @@ from pullin.integrate import map_jacobian, stroboscopic_map
 from pullin.orbits import (
     OrbitKind,
     OrbitNotFound,
+    bifurcation_curve,
     central_orbit,
     confirm_fold,
     continue_orbit,
     critical_damping,
     damping_threshold,
     find_orbit,
-    fold_curve,
     follow,
-    locate_fold,
+    locate_bifurcation,
     procedure_damping,
     step_converged,
     symmetric_orbits,
@@ -64,7 +64,7 @@ def test_fold_is_a_double_multiplier_one(fold3):
 
 
 def test_fold_is_stable_under_a_finer_step(omega13, fold3):
-    fine = locate_fold(omega13, 3, "c", fold3.point, fold3.value, steps_per_period=256)
+    fine = locate_bifurcation(omega13, 3, "c", fold3.point, fold3.value, steps_per_period=256)
     assert abs(fine.value / fold3.value - 1) < 1e-5
     assert_allclose(fine.point, fold3.point, atol=1e-5)
 
@@ -103,8 +103,10 @@ def test_continuation_through_the_fold_returns_on_the_saddle_branch(omega13, fol
 
 def test_bad_continuation_input(omega13):
     orbit = find_orbit(omega13, 1, (0.0, 0.0))
-    with pytest.raises(ValueError, match="parameter = 'alpha' is unknown"):
-        continue_orbit(orbit, "alpha", 1.0)
+    with pytest.raises(ValueError, match="parameter = 'cubic' is unknown"):
+        continue_orbit(orbit, "cubic", 1.0)
+    with pytest.raises(ValueError, match="kind = 'NS' is unknown"):
+        locate_bifurcation(omega13, 1, "omega", orbit.points[0], 1.3, kind="NS")
     with pytest.raises(OrbitNotFound, match="no fold of the 1T orbit"):
         critical_damping(omega13, 1, (0.0, 0.0), c_max=0.05)
 
@@ -129,8 +131,8 @@ def test_fold_curve_follows_the_fold_in_omega_at_its_own_steps(omega13, N):
     1.37974), every point is a fold (P^3(z) = z, a multiplier 1) at the steps it was found
     with."""
     start = critical_damping(omega13, 3, (-0.23, 0.0), steps_per_period=N)
-    curve = fold_curve(start, 1.36, step=0.02)
-    omegas, folds = curve.omegas, curve.folds
+    curve = bifurcation_curve(start, 1.36, step=0.02)
+    omegas, folds = curve.stations, curve.bifurcations
     assert omegas[0] == 1.3 and omegas[-1] == pytest.approx(1.36)
     values = np.array([fd.value for fd in folds])
     assert np.all(np.diff(values) < 0) and values[-1] < 0.5 * values[0]
@@ -141,44 +143,48 @@ def test_fold_curve_follows_the_fold_in_omega_at_its_own_steps(omega13, N):
 
 
 def test_fold_curve_records_lattice_points_whatever_the_last_bits_of_its_start(fold3):
-    """The omegas of fold_curve are 1.3 + j step / 2^m, computed from j (no regrowth after a
+    """The omegas of bifurcation_curve are 1.3 + j step / 2^m, computed from j (no regrowth after a
     refinement), the same for a start moved in its last bits (point by 1e-12, c* by 1e-12
     relative), and the curve ends at the first point of the finest lattice that fails: here
     1.38, past the 3T family's fold at 1.37974, after 1.32, 1.34, 1.36, 1.37 and 1.375."""
-    curve = fold_curve(fold3, 1.38, step=0.02, refinements=2)
-    omegas = curve.omegas
+    curve = bifurcation_curve(fold3, 1.38, step=0.02, refinements=2)
+    omegas = curve.stations
     j = np.rint((omegas - 1.3) / (0.02 / 4)).astype(int)
     assert omegas.tolist() == [1.3 + k * 0.02 / 4 for k in j.tolist()]
     assert j.tolist() == [0, 4, 8, 12, 14, 15]
     with pytest.raises(OrbitNotFound):
-        locate_fold(fold3.params.replace(omega=1.38), 3, "c", curve.folds[-1].point, 1e-3)
+        locate_bifurcation(
+            fold3.params.replace(omega=1.38), 3, "c", curve.bifurcations[-1].point, 1e-3
+        )
     moved = replace(fold3, point=fold3.point + 1e-12, value=fold3.value * (1 + 1e-12))
-    again = fold_curve(moved, 1.38, step=0.02, refinements=2)
-    assert again.omegas.tolist() == omegas.tolist()
-    assert_allclose(again.c_fold, curve.c_fold, rtol=1e-9)
-    assert_allclose([fd.point for fd in again.folds], [fd.point for fd in curve.folds], atol=1e-9)
+    again = bifurcation_curve(moved, 1.38, step=0.02, refinements=2)
+    assert again.stations.tolist() == omegas.tolist()
+    assert_allclose(again.values, curve.values, rtol=1e-9)
+    assert_allclose(
+        [fd.point for fd in again.bifurcations], [fd.point for fd in curve.bifurcations], atol=1e-9
+    )
     with pytest.raises(ValueError, match="refinements = -1"):
-        fold_curve(fold3, 1.38, refinements=-1)
+        bifurcation_curve(fold3, 1.38, refinements=-1)
     with pytest.raises(ValueError, match="step = 0"):
-        fold_curve(fold3, 1.38, step=0.0)
+        bifurcation_curve(fold3, 1.38, step=0.0)
 
 
 def test_the_4T_fold_curve_has_the_same_rows_for_a_start_moved_in_its_last_bits():
     """Notebook 06's 4T fold curve (omega = 1.21 up, N = 128, its step): the tail, where
-    locate_fold is ill-conditioned and the old adaptive step took another path on another CPU,
-    has the same omegas for a start moved by -+1e-10 (another machine's rounding is 1e-16 to
+    locate_bifurcation is ill-conditioned and the old adaptive step took another path on another
+    CPU, has the same omegas for a start moved by -+1e-10 (another machine's rounding is 1e-16 to
     1e-10), and c* agrees within the fold pin."""
     p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.21)
     (orbit,) = [o for o in symmetric_orbits(p, 4, steps_per_period=128) if o.stable]
     start = critical_damping(p, 4, orbit.points[0], steps_per_period=128)
     step = round(1.38 - 1.2, 12) / 37
-    curve = fold_curve(start, 1.38, step=step)
-    assert curve.omegas.size == 10 and curve.omegas[-1] == pytest.approx(1.2185135, abs=1e-7)
+    curve = bifurcation_curve(start, 1.38, step=step)
+    assert curve.stations.size == 10 and curve.stations[-1] == pytest.approx(1.2185135, abs=1e-7)
     for eps in (-1e-10, 1e-10):
         moved = replace(start, point=start.point + eps, value=start.value * (1 + eps))
-        again = fold_curve(moved, 1.38, step=step)
-        assert again.omegas.tolist() == curve.omegas.tolist()
-        assert_allclose(again.c_fold, curve.c_fold, rtol=TOLERANCES["fold"].tolerance)
+        again = bifurcation_curve(moved, 1.38, step=step)
+        assert again.stations.tolist() == curve.stations.tolist()
+        assert_allclose(again.values, curve.values, rtol=TOLERANCES["fold"].tolerance)
 
 
 def _half_return(x: float, omega: float) -> tuple[float, float]:
@@ -194,7 +200,7 @@ def _half_return(x: float, omega: float) -> tuple[float, float]:
 def test_the_3T_family_ends_at_a_fold_away_from_the_T_orbit():
     """The conservative 3T orbit continued in omega turns at its fold, where the elliptic and
     the hyperbolic 3T orbits meet, 0.018 from the central T orbit: not at the T orbit's 1:3
-    resonance (omega = 1.37958), which solves the fold system too and which locate_fold
+    resonance (omega = 1.37958), which solves the fold system too and which locate_bifurcation
     deflates. Checked independently by DOP853 on g(x) = v(3T/2; x, 0): 1e-8 below the
     located fold omega, g has two zeros near the fold point (two distinct symmetric 3T
     orbits, one elliptic, one hyperbolic); 1e-8 above, g < 0 on [x_f - 0.01, x_f + 0.008]
@@ -240,10 +246,10 @@ def test_the_3T_family_ends_at_a_fold_away_from_the_T_orbit():
     assert max(_half_return(x, above)[0] for x in (xs[0], top, xs[-1])) < 0
 
 
-def test_locate_fold_deflates_the_T_orbit_at_its_1_3_resonance():
+def test_locate_bifurcation_deflates_the_T_orbit_at_its_1_3_resonance():
     """At omega_r = 1.37958 the T orbit has tr DP = -1, so DP^3 = I: it solves {P^3(z) = z,
     det(DP^3 - I) = 0}. Started where the branch's fold was detected (on the hyperbolic 3T
-    orbit beyond the T point), undeflated Newton converged to it; locate_fold finds the 3T
+    orbit beyond the T point), undeflated Newton converged to it; locate_bifurcation finds the 3T
     fold instead."""
     p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3795)
 
@@ -256,7 +262,7 @@ def test_locate_fold_deflates_the_T_orbit_at_its_1_3_resonance():
     m = map_jacobian(centre.params, *centre.points[0], 3)
     assert np.hypot(*(m.image - centre.points[0])) < 1e-12
     assert abs(np.linalg.det(m.jacobian - np.eye(2))) < 1e-8
-    fold = locate_fold(p, 3, "omega", (0.0463, 0.0), 1.37939)
+    fold = locate_bifurcation(p, 3, "omega", (0.0463, 0.0), 1.37939)
     assert fold.value > omega_r + 1e-4
     assert np.hypot(*(fold.point - centre.points[0])) > 0.015
 

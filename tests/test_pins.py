@@ -20,7 +20,7 @@ from pullin import AttractorMapper, Fate, Params, attractor, find_orbit, scan
 from pullin.atlas import AtlasSpec, tile
 from pullin.bounds import a_alpha, free_period, range_bound, sknw19_lambda_squared
 from pullin.chaos import classify, scan_until_regular
-from pullin.orbits import continue_orbit, locate_fold, step_converged, symmetric_orbits
+from pullin.orbits import continue_orbit, locate_bifurcation, step_converged, symmetric_orbits
 from pullin.paper.notebook import read_table
 from pullin.paper.pins import TOLERANCES
 from pullin.pull_in import pull_in_voltage
@@ -151,7 +151,7 @@ FOLDS = [
 @pytest.mark.parametrize(("omega", "n", "point", "c_fold", "c_fold_error"), FOLDS)
 def test_fold_dampings(omega, n, point, c_fold, c_fold_error):
     start = (point[0] * 1.001, point[1])  # Newton from near the fold, not on it
-    fold = locate_fold(
+    fold = locate_bifurcation(
         section4(omega),
         n,
         "c",
@@ -283,3 +283,48 @@ def test_the_committed_bracket_of_notebook_08():
     regular, bounded = t["regular"][sel], t["bounded"][sel]
     assert (regular <= bounded).all() and (np.diff(bounded) <= 0).all()
     assert (np.diff(regular) >= 0).all()
+
+
+# --- beyond the paper: the frequency response (notebook 09) -----------------------------
+
+
+def _response_event(c: float, kind: str, near: float) -> dict:
+    t = read_table(ROOT / "figures" / "response_events.csv")
+    rows = [
+        i
+        for i in range(len(t["kind"]))
+        if t["kind"][i] == kind and math.isclose(t["c"][i], c) and abs(t["omega"][i] - near) < 1e-3
+    ]
+    assert len(rows) == 1, f"response_events.csv has {len(rows)} {kind} rows near {near} at c = {c}"
+    return {k: v[rows[0]] for k, v in t.items()}
+
+
+@pytest.mark.parametrize(
+    ("c", "kind", "near"), [(1e-3, "LP", 0.8517), (1e-2, "LP", 0.8519), (1e-2, "PD", 0.7795)]
+)
+def test_response_bifurcations(c, kind, near):
+    """The primary resonance's fold at both dampings and the PD on its upper branch at c =
+    1e-2, located again at the paper's N from the committed point rounded to 3 decimals: the
+    committed omega and point within their pins."""
+    row = _response_event(c, kind, near)
+    start = (round(row["x"], 3), round(row["v"], 3))
+    found = locate_bifurcation(
+        section4(round(row["omega"], 3), c), 1, "omega", start, round(row["omega"], 3),
+        kind=kind, steps_per_period=steps("09_frequency_response"),
+    )  # fmt: skip
+    pin(found.value, row["omega"], "response_bifurcation")
+    pin(found.point, (row["x"], row["v"]), "response_point")
+
+
+def test_response_linear_error():
+    """The small-forcing error of notebook 09 at f = 0.002, omega = 1.3 (c = 1e-2)."""
+    from pullin import central_orbit
+    from pullin.orbits import linear_response, orbit_amplitudes
+
+    t = read_table(ROOT / "figures" / "response_linear.csv")
+    (i,) = np.flatnonzero(np.isclose(t["f"], 0.002) & np.isclose(t["omega"], 1.3))
+    p = Params(alpha=0.5, Vd=0.01, f=0.002, omega=1.3, c=1e-2)
+    N = steps("09_frequency_response")
+    X1 = orbit_amplitudes(p, central_orbit(p, steps_per_period=N).points[0], steps_per_period=N)
+    X = float(linear_response(p).amplitude(1.3))
+    assert abs(X1.harmonic - X) / X == pytest.approx(t["relative_error"][i], rel=1e-3)

@@ -420,3 +420,23 @@ def test_a_click_on_the_conservative_section_reports_digits_and_rotation(section
     section.controls["periods"].value = 400
     assert "REGULAR: " in section.launch_reports[-1]
     section.controls["periods"].value = 60
+
+
+def test_response_explorer_click_shows_the_orbit_its_multipliers_and_basin():
+    """A click on the response curve picks the nearest branch point: its multipliers are the
+    branch's, and a stable point gets its basin (the T orbit's own cell is captured)."""
+    from pullin.orbits import frequency_response
+    from pullin.widgets import ResponseExplorer
+
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.2, c=1e-2)
+    fr = frequency_response(p, (1.1, 1.3), [1.2], max_step=0.05)
+    explorer = ResponseExplorer({1e-2: fr}, resolution=8, periods=100)
+    assert "click a point" in explorer.status.value
+    b = fr.branches[0]
+    px, py = explorer.curve_ax.transData.transform((b.branch.values[1], b.harmonic[1]))
+    MouseEvent("button_press_event", explorer.canvas, px, py, button=1)._process()
+    assert explorer.picked == (0, 1) and explorer.error is None
+    mu = b.branch.multipliers[1]
+    assert f"{b.branch.values[1]:.6f}" in explorer.status.value
+    assert_allclose(np.abs(mu), np.exp(-p.c * (2 * np.pi / b.branch.values[1]) / 2), rtol=1e-9)
+    assert "T basin" in explorer.basin_ax.get_title()

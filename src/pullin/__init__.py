@@ -33,11 +33,16 @@ Periodic orbits (``pullin.orbits``)
 find_orbit           an nT orbit by multiple-shooting Newton (a ``PeriodicOrbit``, ``OrbitKind``)
 central_orbit        the central T orbit, continued from the averaged equilibrium near rest
 symmetric_orbits     every symmetric nT orbit of the c = 0 map
-continue_orbit       a branch in c or omega, through folds (a ``Branch``)
-critical_damping     the fold c* of an nT orbit (a ``Fold``)
-fold_curve           a fold followed in omega
+continue_orbit       a branch in omega, f, Vd, c or alpha, with LP, PD and resonances (``Branch``)
+critical_damping     the fold c* of an nT orbit (a ``Bifurcation``)
+bifurcation_curve    a fold or period doubling followed in a second parameter
+frequency_response   the T orbits' branches over omega with LP and PD (``FrequencyResponse``)
 damping_threshold    a row of section 4's table of c* (a ``DampingThreshold``)
 OrbitNotFound        raised when an orbit asked for cannot be found
+
+A frequency sweep (``pullin.sweep``)
+====================================
+frequency_sweep      omega stepped up or down, each run from the last state (a ``Sweep``)
 
 Basins and integrity
 ====================
@@ -93,27 +98,31 @@ from .integrate import (
 from .integrity import gim, integrity_factor, lim
 from .model import DimensionalParams, GeneralModel, Params
 from .orbits import (
+    Bifurcation,
     Branch,
     DampingThreshold,
-    Fold,
+    FrequencyResponse,
     OrbitKind,
     OrbitNotFound,
     PeriodicOrbit,
+    bifurcation_curve,
     central_orbit,
     continue_orbit,
     critical_damping,
     damping_threshold,
     find_orbit,
-    fold_curve,
+    frequency_response,
     symmetric_orbits,
 )
 from .pull_in import fates_from_rest, pull_in_voltage
+from .sweep import Sweep, frequency_sweep
 
 __all__ = [
     "AtlasSpec",
     "Attractor",
     "AttractorMapper",
     "BasinResult",
+    "Bifurcation",
     "Branch",
     "CudaUnavailable",
     "DampingThreshold",
@@ -121,7 +130,7 @@ __all__ = [
     "EnsembleState",
     "Fate",
     "FateRule",
-    "Fold",
+    "FrequencyResponse",
     "GeneralModel",
     "MapJacobian",
     "Orbit",
@@ -130,9 +139,11 @@ __all__ = [
     "Params",
     "PeriodicOrbit",
     "ScanResult",
+    "Sweep",
     "Trajectory",
     "a_alpha",
     "attractor",
+    "bifurcation_curve",
     "central_orbit",
     "continue_orbit",
     "critical_damping",
@@ -141,8 +152,9 @@ __all__ = [
     "fates_from_rest",
     "find_orbit",
     "findings",
-    "fold_curve",
     "free_period",
+    "frequency_response",
+    "frequency_sweep",
     "gim",
     "integrity_factor",
     "lim",

@@ -24,13 +24,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.ndimage import distance_transform_edt
 
-from .basins import AttractorMapper
+from .basins import AttractorMapper, attractor
 from .chaos.classify import Chaos, classify
 from .errors import OrbitNotFound
 from .fates import Fate
 from .integrate.ensemble import ScanResult, scan
 from .model import Params
-from .orbits.shooting import central_orbit
+from .orbits.shooting import PeriodicOrbit, central_orbit
 
 
 def _check(mask, xs, vs) -> tuple[np.ndarray, float, float]:
@@ -310,3 +310,51 @@ def erosion_profile(
     rows = np.array(rows, dtype=float)
     columns = {k: rows[:, i] for i, k in enumerate(EROSION_COLUMNS)}
     return ErosionProfile(columns, tuple(x_range), tuple(v_range), grid, basin_c)
+
+
+@dataclass(frozen=True)
+class OrbitIntegrity:
+    """The basin of one stable orbit on a grid (``basin_integrity``): its GIM (share of the
+    grid), IF (radius of the largest disc inside it) and LIM (the largest disc about the
+    orbit's nearest point inside the grid; 0 where none lies inside), with the grid's
+    ``fractions`` of every label."""
+
+    gim: float
+    integrity_factor: float
+    lim: float
+    fractions: dict
+
+
+def basin_integrity(
+    orbit: PeriodicOrbit,
+    *,
+    x_range: tuple[float, float],
+    v_range: tuple[float, float],
+    grid: int,
+    periods: int,
+    backend: str = "cpu",
+) -> OrbitIntegrity:
+    """The integrity of the basin of the stable ``orbit`` (c > 0) alone, on a ``grid``^2 grid
+    of starts over ``periods`` (an ``AttractorMapper`` with this one attractor and no
+    discovery: a start it does not capture is PULL_IN, ESCAPED or UNSETTLED), for integrity
+    curves along a branch (Lenci and Rega): GIM, IF and LIM of the captured set."""
+    xs, vs = np.linspace(*x_range, grid), np.linspace(*v_range, grid)
+    X, V = np.meshgrid(xs, vs)
+    mapper = AttractorMapper(
+        orbit.params,
+        periods,
+        attractors=[attractor("T" if orbit.period == 1 else f"{orbit.period}T", orbit)],
+        discover=0,
+        steps_per_period=orbit.steps_per_period,
+        scheme=orbit.scheme,
+        backend=backend,
+    )
+    res = mapper.basins_of_attraction(X, V)
+    mask = res.mask(mapper.attractors[0].name)
+    inside = [z for z in orbit.points if _inside(z, xs, vs)]
+    return OrbitIntegrity(
+        gim(mask, xs, vs),
+        integrity_factor(mask, xs, vs),
+        min((lim(mask, xs, vs, z) for z in inside), default=0.0),
+        res.fractions(),
+    )

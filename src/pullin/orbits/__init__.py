@@ -4,23 +4,28 @@ is a fixed point of P^n.
 ``floquet``: stability from tr DP^n and the exact det DP^n = exp(-c n T). ``shooting``:
 ``find_orbit`` (multiple-shooting Newton), ``central_orbit``, ``recurrence_period``.
 ``symmetric``: every symmetric orbit of the reversible c = 0 map by 1-d root finding.
-``continuation``: branches in c or omega, their folds, ``critical_damping`` (c*),
-``step_converged`` (a fold at N, 2N and 4N), ``fold_curve``, ``follow``. ``damping``: section
-4's table of c*, the paper's procedure and the confirmation by simulation.
+``continuation``: branches in omega, f, Vd, c or alpha with their bifurcations (LP, PD, k:n
+resonances at c = 0), ``critical_damping`` (c*), ``step_converged`` (a fold at N, 2N and 4N),
+``bifurcation_curve`` (two-parameter curves), ``follow``. ``damping``: section 4's table of c*,
+the paper's procedure and the confirmation by simulation. ``response``: the frequency response
+of the T orbits, the linear response of small forcing, branch switching at a period doubling.
 """
 
 from .continuation import (
     CONTINUATION_PARAMETERS,
+    Bifurcation,
+    BifurcationCurve,
     Branch,
-    Fold,
-    FoldCurve,
     SteppedFold,
+    bifurcation_curve,
     continue_orbit,
     critical_damping,
-    fold_curve,
     follow,
-    locate_fold,
+    liouville_defect,
+    locate_bifurcation,
+    resonance_kind,
     step_converged,
+    test_function,
 )
 from .damping import (
     DampingThreshold,
@@ -34,6 +39,19 @@ from .damping import (
     procedure_damping,
 )
 from .floquet import OrbitKind, classify, multipliers, rotation_number
+from .response import (
+    Amplitudes,
+    FrequencyResponse,
+    LinearResponse,
+    LineScan,
+    ResponseBranch,
+    doubled_orbits,
+    frequency_response,
+    line_scan,
+    linear_response,
+    orbit_amplitudes,
+    switch_branch,
+)
 from .shooting import (
     OrbitNotFound,
     PeriodicOrbit,
@@ -48,17 +66,23 @@ from .symmetric import symmetric_orbits
 
 __all__ = [
     "CONTINUATION_PARAMETERS",
+    "Amplitudes",
+    "Bifurcation",
+    "BifurcationCurve",
     "Branch",
     "DampingThreshold",
-    "Fold",
     "FoldCheck",
-    "FoldCurve",
+    "FrequencyResponse",
+    "LineScan",
+    "LinearResponse",
     "OrbitKind",
     "OrbitNotFound",
     "PeriodStudy",
     "PeriodicOrbit",
     "Procedure",
+    "ResponseBranch",
     "SteppedFold",
+    "bifurcation_curve",
     "central_orbit",
     "classify",
     "confirm_fold",
@@ -67,17 +91,25 @@ __all__ = [
     "damping_grid",
     "damping_threshold",
     "damping_vs_period",
+    "doubled_orbits",
     "equilibrium_guesses",
     "find_orbit",
     "find_orbits",
-    "fold_curve",
     "follow",
-    "locate_fold",
+    "frequency_response",
+    "line_scan",
+    "linear_response",
+    "liouville_defect",
+    "locate_bifurcation",
     "multipliers",
+    "orbit_amplitudes",
     "procedure_damping",
     "recurrence_period",
+    "resonance_kind",
     "rotation_number",
     "same_orbit",
     "step_converged",
+    "switch_branch",
     "symmetric_orbits",
+    "test_function",
 ]

@@ -14,8 +14,8 @@ from ..fates import Fate
 from ..integrate.ensemble import scan, section_orbits
 from ..model import Params
 from .continuation import (
+    Bifurcation,
     Branch,
-    Fold,
     SteppedFold,
     continue_orbit,
     critical_damping,
@@ -204,7 +204,7 @@ class FoldCheck:
 
 
 def confirm_fold(
-    fold: Fold, orbit: PeriodicOrbit, *, margin: float = 0.02, max_periods: int = 400_000
+    fold: Bifurcation, orbit: PeriodicOrbit, *, margin: float = 0.02, max_periods: int = 400_000
 ) -> FoldCheck:
     """Check ``fold`` (a fold in c of ``orbit``'s family, ``orbit`` at c = 0) by simulation.
     The horizon lets phase-space area contract by e^-30, 30 / (c T) periods, at most
@@ -248,7 +248,7 @@ class DampingThreshold:
     simulation at N (``check``)."""
 
     orbit: PeriodicOrbit
-    fold: Fold
+    fold: Bifurcation
     steps: SteppedFold
     branch: Branch
     partner: PeriodicOrbit

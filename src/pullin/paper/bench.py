@@ -17,6 +17,10 @@ against a baseline measured in the same run (these machines are shared and noisy
 5. Fig. 3's map with the early termination of regular starts (``chaos.scan_until_regular``)
    against the full horizon: wall, CPU and trajectory-period ratios, the worst amplitude
    difference of a stopped start (must be <= 1e-3) and the fates (must all agree).
+6. A frequency sweep up and down (``pullin.sweep``: 400 omegas in 0.2-3 x 2000 periods, c =
+   1e-2, N = 256) against SciPy's DOP853 sweeping the same points on a subset (4 consecutive
+   omegas of the up sweep from the engine's state before them, rtol 1e-10), per omega-period
+   (floor 10x), with the largest difference of the subset's final states.
 
 ``--emulate-avx2`` reruns it with ``NUMBA_CPU_NAME=haswell NUMBA_CPU_FEATURES=''`` (an AVX2
 target on a host with AVX-512). NUMBA_CPU_NAME alone is not enough: numba then still passes
@@ -27,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import os
 import re
 import sys
@@ -45,8 +50,13 @@ from ..integrate import scan, tables
 from ..integrate.ensemble import ensemble_engine
 from ..model import Params, force
 from ..reference import dop853_fate, dop853_sections, rk4_fates
+from ..sweep import frequency_sweep
 
 FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 5.0, 1000.0, 0.005
+FLOOR_SWEEP = 10.0  # the sweep against DOP853 per omega-period (the issue's floor)
+# the subset's final states, engine (N = 256) against DOP853 (rtol 1e-10): both errors are
+# ~1e-10 on the small T orbits near omega = 1.2; 1e-6 flags a different attractor, not noise
+SWEEP_AGREEMENT = 1e-6
 SECTION4 = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
 VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl")
 LLVM_FLAG_NAMES = {"sse4_2": "sse4.2"}  # llvmlite's names, where they differ from the kernel's
@@ -447,6 +457,109 @@ def early_bench(grid: int, periods: int, N: int) -> bool:
     return check.wrong_fates == 0 and check.over_tolerance == 0 and check.others_identical
 
 
+def sweep_bench(
+    n_omegas: int = 400,
+    periods: int = 2000,
+    N: int = 256,
+    scipy_omegas: int = 4,
+    at: float = 1.2,
+    span: tuple[float, float] = (0.2, 3.0),
+) -> bool:
+    """A frequency sweep up and down ``n_omegas`` omegas in ``span`` x ``periods`` periods at
+    (alpha, Vd, f, c) = (0.5, 0.01, 0.3, 1e-2), N = ``N``, against DOP853 (rtol 1e-10) sweeping
+    ``scipy_omegas`` consecutive omegas of the up sweep from the first at or above ``at``,
+    started from the engine's state before them; costs per integrated omega-period (a run
+    that pulls in ends there), their ratio, and the largest difference of the final states."""
+    p = SECTION4.replace(c=1e-2)
+    omegas = np.linspace(*span, n_omegas)
+    frequency_sweep(p, omegas[:2], 2, keep=1, steps_per_period=N)  # compile (or load)
+    sweeps, t_engine = [], 0.0
+    for order in (omegas, omegas[::-1]):
+        t0 = time.perf_counter()
+        sweeps.append(
+            frequency_sweep(p, order, periods, keep=1, steps_per_period=N, progress=False)
+        )
+        t_engine += time.perf_counter() - t0
+    up, down = sweeps
+    done = sum(int(np.where(s.exit_period < 0, periods, s.exit_period).sum()) for s in sweeps)
+    k = min(scipy_omegas, n_omegas)
+    i0 = min(int(np.searchsorted(omegas, at)), n_omegas - k)
+    z = up.points[i0 - 1, -1] if i0 > 0 and up.fate[i0 - 1] == Fate.BOUNDED else np.zeros(2)
+    worst, bounded = 0.0, bool(np.all(up.fate[i0 : i0 + k] == Fate.BOUNDED))
+    sub = omegas[i0 : i0 + k]
+    t0 = time.perf_counter()  # the engine on the subset alone, from the same state
+    frequency_sweep(p, sub, periods, keep=1, start=z, steps_per_period=N, progress=False)
+    c_sub = (time.perf_counter() - t0) / (k * periods)
+    t0 = time.perf_counter()
+    for i in range(i0, i0 + k):
+        if not bounded:
+            break
+        z = dop853_sections(p.replace(omega=omegas[i]), *z, periods, rtol=1e-10, atol=1e-12)[-1]
+        worst = max(worst, float(np.abs(z - up.points[i, -1]).max()))
+    t_scipy = time.perf_counter() - t0
+    c_engine = t_engine / done
+    c_scipy = t_scipy / (k * periods) if bounded else math.nan
+    ratio = c_scipy / c_engine
+    bands = ", ".join(
+        f"{name} {' '.join(f'[{a:.3f}, {b:.3f}]' for a, b in s.pull_in_band) or 'none'}"
+        for name, s in (("up", up), ("down", down))
+    )
+    print(
+        f"6. frequency sweep up and down, {n_omegas} omegas in [{span[0]:g}, {span[1]:g}] x "
+        f"{periods} periods (c = {p.c:g}, N = {N}): {t_engine:.2f} s, {done} omega-periods "
+        f"integrated (runs that pull in end there): {c_engine * 1e6:.2f} us per omega-period\n"
+        f"   pull-in bands: {bands}\n"
+        f"   DOP853 (rtol 1e-10) sweeping omegas {omegas[i0]:.4f}-{omegas[i0 + k - 1]:.4f} "
+        f"({k} of the up sweep, from the engine's state before them): {t_scipy:.2f} s, "
+        f"{c_scipy * 1e6:.0f} us per omega-period, extrapolated {c_scipy * done:.0f} s for the "
+        f"sweep; the engine is {ratio:.0f}x faster (floor {FLOOR_SWEEP:g}x); on the subset "
+        f"alone {c_sub * 1e6:.2f} us per omega-period, {c_scipy / c_sub:.0f}x\n"
+        f"   agreement: largest difference of the final states on the subset {worst:.2e} "
+        f"(limit {SWEEP_AGREEMENT:g})"
+        + ("" if bounded else "; the subset did not stay bounded: no comparison")
+    )
+    return bounded and ratio >= FLOOR_SWEEP and worst <= SWEEP_AGREEMENT
+
+
+def response_bench(N: int = 256, max_step: float = 0.0068, sample: int = 4) -> bool:
+    """The frequency response of the T orbit at (alpha, Vd, f, c) = (0.5, 0.01, 0.3, 1e-2)
+    over omega in [1.0, 3.0] from the central orbit at 1.0 (``frequency_response``, N = ``N``,
+    arclength steps up to ``max_step``: about 300 points), timed; against Newton on the
+    DOP853 map (rtol 1e-12, with its variational equations) from ``sample`` of its points
+    moved by 1e-3, per point, and the distance between the two orbits (the map's step error)."""
+    from ..orbits.response import frequency_response
+    from ..reference import dop853_sections
+
+    p = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.0, c=1e-2)
+    frequency_response(p, (1.0, 1.05), [1.0], steps_per_period=N)  # compile (or load)
+    start = time.perf_counter()
+    fr = frequency_response(p, (1.0, 3.0), [1.0], steps_per_period=N, max_step=max_step)
+    t_engine = time.perf_counter() - start
+    points = sum(len(b.branch) for b in fr.branches)
+    branch = max((b.branch for b in fr.branches), key=len)
+    picks = np.linspace(1, len(branch) - 1, sample).round().astype(int)
+    start, worst = time.perf_counter(), 0.0
+    for i in picks:
+        q, z = branch.params_at(int(i)), branch.points[int(i)] + 1e-3
+        for _ in range(20):
+            rows, jac = dop853_sections(q, z[0], z[1], 1, jacobian=True)
+            step = np.linalg.solve(jac - np.eye(2), -(rows[-1] - z))
+            z = z + step
+            if np.abs(step).max() < 1e-11:
+                break
+        worst = max(worst, float(np.hypot(*(z - branch.points[int(i)]))))
+    t_scipy = (time.perf_counter() - start) / sample
+    per_point = t_engine / points
+    print(
+        f"7. frequency response of the T orbit over omega 1-3 (c = {p.c:g}, N = {N}): "
+        f"{points} points in {t_engine:.2f} s ({per_point * 1e3:.1f} ms per point, with "
+        f"multipliers, LP/PD tests and amplitudes); Newton on the DOP853 map (rtol 1e-12): "
+        f"{t_scipy * 1e3:.0f} ms per point, {t_scipy / per_point:.0f}x; the two orbits differ "
+        f"by at most {worst:.1e} (the map's step error at N)"
+    )
+    return points >= 250 and t_engine < 60.0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grid", type=int, default=100)
@@ -456,8 +569,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scipy-sample", type=int, default=16)
     ap.add_argument("--basin-periods", type=int, default=4000)
     ap.add_argument("--early-periods", type=int, default=5000)
+    ap.add_argument("--sweep-omegas", type=int, default=400)
+    ap.add_argument("--sweep-periods", type=int, default=2000)
+    ap.add_argument("--sweep-steps", type=int, default=256)
+    ap.add_argument("--sweep-scipy-omegas", type=int, default=4)
     ap.add_argument(
-        "--skip", nargs="*", default=[], choices=["scan", "basins", "atlas", "widgets", "early"]
+        "--skip",
+        nargs="*",
+        default=[],
+        choices=["scan", "basins", "atlas", "widgets", "early", "sweep", "response"],
     )
     ap.add_argument(
         "--emulate-avx2",
@@ -483,6 +603,12 @@ def main(argv: list[str] | None = None) -> int:
         ok &= atlas_bench()
     if "widgets" not in args.skip:
         ok &= widget_bench()
+    if "sweep" not in args.skip:
+        ok &= sweep_bench(
+            args.sweep_omegas, args.sweep_periods, args.sweep_steps, args.sweep_scipy_omegas
+        )
+    if "response" not in args.skip:
+        ok &= response_bench()
     print("bench floors met" if ok else "BENCH FLOORS NOT MET")
     return 0 if ok else 1
 

@@ -14,7 +14,7 @@ from ..plotting import STABILITY_COLORS
 
 if TYPE_CHECKING:
     from ..integrity import ErosionProfile
-    from ..orbits.continuation import Branch, Fold
+    from ..orbits.continuation import Bifurcation, Branch
     from ..orbits.damping import DampingThreshold, PeriodStudy
 
 
@@ -80,7 +80,10 @@ def damping_vs_period(study: PeriodStudy, paper: dict, omega: float) -> plt.Figu
 
 
 def damping_fold_curves(
-    curves: dict[int, tuple[np.ndarray, np.ndarray]], paper: dict, branch3: Branch, end3: Fold
+    curves: dict[int, tuple[np.ndarray, np.ndarray]],
+    paper: dict,
+    branch3: Branch,
+    end3: Bifurcation,
 ) -> plt.Figure:
     """The folds c*(omega) of the 3T and 4T families, and the conservative 3T branch in omega
     through its fold ``end3``, where the elliptic and the hyperbolic 3T orbits meet."""

@@ -86,7 +86,7 @@ def pss_fig4_chains(
 
 def pss_3T_drift(background: SectionPoints, drift: dict, end) -> plt.Figure:
     """The 3T points against omega (continued at c = 0): their paths in the section coloured by
-    omega, and their distances to the origin, to where the branch ends (``end``, a Fold)."""
+    omega, and their distances to the origin, to where the branch ends (``end``, a Bifurcation)."""
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
     pts = background.points
     ax.scatter(pts[:, 0], pts[:, 1], s=0.03, color="0.75", lw=0, rasterized=True)

@@ -55,6 +55,12 @@ TOLERANCES: dict[str, Tolerance] = {
     "basin_fraction_30": Tolerance(3 / 900, "N 128 -> 256 moves no label; N = 64 one"),
     "atlas_safe_fraction": Tolerance(6 / 2500, "N = 128 -> 256 moves 4 of 2500 labels"),
     "atlas_integrity_radius": Tolerance(0.96 / 49, "one grid spacing"),
+    # beyond the paper: the frequency response (notebook 09; N = 256, d256 from its step check)
+    "response_bifurcation": Tolerance(
+        3e-5, "a located LP or PD: d256 1e-10 to 3e-8 (LP), up to 2e-5 (PD at omega = 0.26)", True
+    ),
+    "response_point": Tolerance(1e-4, "the orbit's point at a located bifurcation"),
+    "response_amplitude": Tolerance(1e-4, "|X_1| of a stable T orbit", True),
     # beyond the paper: regular / chaotic labels (N = 64 moves 38 of 1600: N = 128 is needed)
     "regular_fraction": Tolerance(8 / 1600, "N = 128 -> 256 moves 4 of 1600 labels"),
     "atlas_regular_fraction": Tolerance(6 / 2500, "6 of 2500 labels, as the safe fraction"),

@@ -408,6 +408,87 @@ SCHEMA: dict[str, dict[str, Column]] = {
         "rotation_error": bound(1e-9, "its distance to the golden mean", gate="digits"),
     },
     "chaos_step_check": STEP_CHECK,
+    # 09 frequency response
+    "response_linear": {
+        "f": GIVEN,
+        "omega": GIVEN,
+        "harmonic": UNPINNED,
+        "linear": relative(1e-10, "a closed form (linear_response)"),
+        "relative_error": relative(1e-3, "O(f^2), 1e-6 to 1e-4: 4 digits of a difference"),
+    },
+    "response_resonances": {
+        "c": GIVEN,
+        "omega_0": relative(1e-10, "a closed form at a root of h(x)(1 - x)^2 = <V^2>"),
+        "multiple": GIVEN,
+        "omega": relative(1e-10, "a multiple of omega_0"),
+    },
+    "response_events": {
+        "c": GIVEN,
+        "kind": LABEL,
+        "omega": pinned("response_bifurcation"),
+        "x": pinned("response_point"),
+        "v": pinned("response_point"),
+        "multiplier_1": absolute(1e-7, "+-1 at a located LP or PD (|G| < 1e-10)"),
+        "multiplier_2": absolute(1e-7, "exp(-c T) / multiplier_1 (Liouville)"),
+        "residual": RESIDUAL,
+        "doubled_branch_points": count(
+            0.5,
+            "points of the 2T branch switched onto at a PD "
+            "(0: none found or not a PD): an adaptive count",
+        ),
+    },
+    "response_sweep_bands": {
+        "c": GIVEN,
+        "direction": LABEL,
+        "omega_low": absolute(
+            1e-2,
+            "a point of the sweep's omega grid (step 7e-3): a transient "
+            "near the pull-in boundary may move a band edge by a step",
+        ),
+        "omega_high": absolute(1e-2, "a point of the sweep's omega grid, as omega_low"),
+    },
+    "response_sweep_check": {
+        "c": GIVEN,
+        "direction": LABEL,
+        "settled_T": count(2e-2, "omegas where the sweep settled on a T orbit"),
+        "on_stable_orbit": count(2e-2, "of those, on a stable T orbit"),
+        "on_branch": count(2e-2, "of those, on a continued branch"),
+        "worst_distance": bound(1e-3, "Newton's orbit from the sweep's state: within 1e-3"),
+    },
+    "response_integrity": {
+        "station": LABEL,
+        "omega": pinned("response_bifurcation", "a station, or a located bifurcation's +-1e-3"),
+        "harmonic": pinned("response_amplitude"),
+        "gim": share(1e-2, "a share of a basin grid: boundary starts flip (one of 12^2 = 0.007)"),
+        "if": absolute(0.15, "a radius on the grid: one spacing (1.6/11 quick, 1.6/49 paper)"),
+        "lim": absolute(0.15, "a radius on the grid: one spacing (1.6/11 quick, 1.6/49 paper)"),
+        "pull_in": share(1e-2, "a share of a basin grid, as gim"),
+        "unsettled": share(1e-2, "a share of a basin grid, as gim"),
+    },
+    "response_chart": {
+        "curve": LABEL,
+        "kind": LABEL,
+        "c": GIVEN,
+        "f": GIVEN,
+        "omega": pinned("response_bifurcation"),
+        "x": pinned("response_point"),
+        "v": pinned("response_point"),
+    },
+    "response_chart_check": {
+        "curve": LABEL,
+        "f": GIVEN,
+        "omega_curve": pinned("response_bifurcation"),
+        "omega_scan": GIVEN,
+        "scan_step": GIVEN,
+        "within": FLAG,
+    },
+    "response_step_check": {
+        "c": GIVEN,
+        "kind": LABEL,
+        "omega_N": relative(1e-8, "a located bifurcation of the map at N: reproducible to 1e-10"),
+        "omega_2N": relative(1e-8, "the same at 2N"),
+        "difference": relative(1e-1, "an error estimate |omega(N) - omega(2N)|: 3 digits"),
+    },
 }
 
 

@@ -13,6 +13,8 @@ redraw at the default sizes costs well under a second (``make bench`` prints it)
 - ``MapExplorer``: amplitude, basin or (c = 0) chaos map at low resolution; a zoom box
   recomputes a sub-region, a click launches a trajectory and names the label it gets (with its
   digits and rotation number on the chaos map).
+- ``ResponseExplorer``: the frequency response (notebook 09); a click shows that T orbit, its
+  multipliers and its basin.
 - ``BoundsExplorer``: which theorem or lemma of sections 2-3 applies, and the simulated outcome.
 
 The damping c has a log-scale slider down to 1e-7 with a "c = 0" toggle (``DampingControl``).
@@ -40,6 +42,7 @@ from .base import (  # noqa: E402
     Explorer,
 )
 from .maps import MapExplorer  # noqa: E402
+from .response import ResponseExplorer  # noqa: E402
 from .section import SectionExplorer  # noqa: E402
 
 __all__ = [
@@ -51,5 +54,6 @@ __all__ = [
     "Debouncer",
     "Explorer",
     "MapExplorer",
+    "ResponseExplorer",
     "SectionExplorer",
 ]

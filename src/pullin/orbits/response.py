@@ -1,0 +1,392 @@
+"""The frequency response of nT orbits, as a MEMS engineer reads a resonator (Nayfeh, Younis and
+Abdel-Rahman 2007): the branches of T orbits against the forcing frequency omega with their
+stability and bifurcations (``continuation``), the amplitude of each orbit, the linear response
+of small forcing, and branch switching at a period doubling onto the 2nT branch."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import OrbitNotFound
+from ..integrate.flow import map_jacobian, trajectory
+from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD
+from ..model import Params
+from .continuation import Bifurcation, Branch, continue_orbit, test_function
+from .shooting import PeriodicOrbit, central_orbit, equilibrium_guesses, find_orbit
+
+# two T orbits at one omega closer than this (in (x, v) at t = 0) are one orbit: distinct T
+# orbits of section 4's device lie 0.1 or more apart, a branch's linear interpolation between
+# points max_step = 0.05 apart is good to ~1e-3
+SAME_ORBIT_DISTANCE = 1e-2
+
+
+@dataclass(frozen=True)
+class Amplitudes:
+    """Amplitudes of a periodic orbit over its n periods: ``peak`` = max |x(t)| (at the step
+    ends, off by at most h^2 max|x''| / 8 from the continuum maximum), ``harmonic`` = |X_1|, the
+    amplitude of the component at the forcing frequency, X_1 = (2 / nT) int x e^{-i omega t} dt
+    (the rectangle rule on the nN step ends: spectrally accurate for a periodic x), and
+    ``mean`` = (1 / nT) int x dt."""
+
+    peak: float
+    harmonic: float
+    mean: float
+
+
+def orbit_amplitudes(
+    params: Params,
+    point,
+    period: int = 1,
+    *,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+) -> Amplitudes:
+    """The ``Amplitudes`` of the nT orbit through the section point ``point`` (one shot over n
+    periods from it: for a T orbit with multipliers up to 1e6 the shooting residual 1e-11 grows
+    to at most 1e-5 within the period)."""
+    path = trajectory(
+        params, *np.ravel(point)[:2], period, steps_per_period=steps_per_period, scheme=scheme
+    )
+    m = period * steps_per_period
+    if path.x.size < m + 1:
+        raise OrbitNotFound(f"the orbit through {point} pulls in or escapes within {period} T")
+    x, t = path.x[:m], path.t[:m]
+    harmonic = 2.0 / m * abs(np.sum(x * np.exp(-1j * params.omega * t)))
+    return Amplitudes(float(np.abs(path.x).max()), float(harmonic), float(x.mean()))
+
+
+@dataclass(frozen=True)
+class LinearResponse:
+    """The response of eq. (4.1) to small forcing about the static equilibrium ``x_s``:
+    |X| = F / sqrt((omega_0^2 - omega^2)^2 + c^2 omega^2), with ``omega_0`` and ``F``."""
+
+    params: Params
+    x_s: float
+    omega_0: float
+    F: float
+
+    def amplitude(self, omega) -> np.ndarray:
+        """|X|(omega), the first-harmonic amplitude of the linearised response."""
+        w = np.asarray(omega, dtype=float)
+        c = self.params.c
+        return self.F / np.sqrt((self.omega_0**2 - w**2) ** 2 + (c * w) ** 2)
+
+
+def linear_response(params: Params) -> LinearResponse:
+    """The linear response to small forcing f at fixed Vd.
+
+    Write V^2 = <V^2> + 2 Vd f cos(omega t) + (f^2 / 2) cos(2 omega t), <V^2> = Vd^2 + f^2/2,
+    and x = x_s + u with h(x_s) = <V^2> / (1 - x_s)^2 (the averaged equilibrium nearest rest,
+    ``equilibrium_guesses``). Expanding eq. (4.1) to first order in u:
+    u'' + c u' + omega_0^2 u = F cos(omega t) + (f^2 / 2) cos(2 omega t) / (1 - x_s)^2 + O(u^2),
+    omega_0^2 = h'(x_s) - 2 <V^2> / (1 - x_s)^3 and F = 2 Vd f / (1 - x_s)^2. So u = O(f), and
+    its component at omega is F cos(omega t - phi) / sqrt((omega_0^2 - omega^2)^2 + c^2 omega^2)
+    plus O(f^3): the cos(2 omega t) forcing and the quadratic terms in u feed only the
+    frequencies 0 and 2 omega at O(f^2); the first correction at omega comes from products of
+    three O(f) factors (or of an O(f) and an O(f^2) one). Hence |X_1| = |X| (1 + O(f^2)),
+    which the tests check by halving f. Raises ``OrbitNotFound`` where there is no static
+    equilibrium in [0, 1)."""
+    roots = [z[0] for z in equilibrium_guesses(params) if 0 <= z[0] < 1]
+    if not roots:
+        raise OrbitNotFound(f"no static equilibrium in [0, 1) at {params}")
+    x = float(roots[0])
+    mean_V2 = params.Vd**2 + params.f**2 / 2
+    dh = 1.0 - 2.0 * params.alpha * abs(x) + 3.0 * params.cubic * x * x
+    omega2 = dh - 2.0 * mean_V2 / (1.0 - x) ** 3
+    if not omega2 > 0:
+        raise OrbitNotFound(f"the static equilibrium x_s = {x:.6g} is unstable at {params}")
+    return LinearResponse(params, x, math.sqrt(omega2), 2.0 * params.Vd * params.f / (1 - x) ** 2)
+
+
+@dataclass(frozen=True)
+class ResponseBranch:
+    """A branch of the frequency response in omega with the ``amplitudes`` of each of its
+    points (``peak``, ``harmonic`` arrays), started at ``start_omega``."""
+
+    branch: Branch
+    start_omega: float
+    peak: np.ndarray
+    harmonic: np.ndarray
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """The T orbits' frequency response of ``params`` over ``omega_range``: the ``branches``
+    continued from the central T orbit at each omega of ``starts`` that no earlier branch had
+    already passed through (``skipped``), in both directions."""
+
+    params: Params
+    omega_range: tuple[float, float]
+    branches: tuple[ResponseBranch, ...]
+    skipped: tuple[float, ...]
+
+    def passes_through(self, omega: float, point) -> bool:
+        """Whether a branch passes within SAME_ORBIT_DISTANCE of the T orbit through ``point``
+        at ``omega``."""
+        return any(_passes_through(b.branch, omega, np.asarray(point)) for b in self.branches)
+
+    @property
+    def events(self) -> list[Bifurcation]:
+        """Every located bifurcation inside omega_range, by omega; one found twice (by two
+        branches through it) is kept once."""
+        low, high = self.omega_range
+        found: list[Bifurcation] = []
+        for b in self.branches:
+            for e in b.branch.events:
+                if low <= e.value <= high and not any(
+                    e.kind == g.kind
+                    and abs(e.value - g.value) < 1e-8
+                    and np.hypot(*(e.point - g.point)) < 1e-6
+                    for g in found
+                ):
+                    found.append(e)
+        return sorted(found, key=lambda e: e.value)
+
+
+def _passes_through(branch: Branch, omega: float, point: np.ndarray) -> bool:
+    """Whether ``branch`` passes within SAME_ORBIT_DISTANCE of ``point`` at ``omega`` (linear
+    interpolation between its points)."""
+    w = branch.values
+    for i in np.flatnonzero((w[:-1] - omega) * (w[1:] - omega) <= 0):
+        span = w[i + 1] - w[i]
+        s = 0.0 if span == 0 else (omega - w[i]) / span
+        z = branch.points[i] + s * (branch.points[i + 1] - branch.points[i])
+        if np.hypot(*(z - point)) < SAME_ORBIT_DISTANCE:
+            return True
+    return False
+
+
+def response_branch(branch: Branch, start_omega: float) -> ResponseBranch:
+    """``branch`` with the amplitudes of its points (``orbit_amplitudes``)."""
+    amps = [
+        orbit_amplitudes(
+            branch.params_at(i), z, branch.period, steps_per_period=branch.steps_per_period,
+            scheme=branch.scheme,
+        )
+        for i, z in enumerate(branch.points)
+    ]  # fmt: skip
+    return ResponseBranch(
+        branch, start_omega, np.array([a.peak for a in amps]), np.array([a.harmonic for a in amps])
+    )
+
+
+def frequency_response(
+    params: Params,
+    omega_range: tuple[float, float],
+    starts: ArrayLike,
+    *,
+    seeds: Sequence[PeriodicOrbit] = (),
+    previous: FrequencyResponse | None = None,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    scheme: str = DEFAULT_SCHEME,
+    max_step: float = 0.05,
+    max_points: int = 400,
+    max_trace: float = 1e5,
+    max_x: float = 0.9,
+    resonances: tuple[tuple[int, int], ...] = (),
+) -> FrequencyResponse:
+    """The frequency response of the T orbits of ``params`` over ``omega_range``.
+
+    A damped resonator's T orbits in omega form several branches (the resonance peaks fold
+    over and their upper parts end near the hilltop saddle), which no single continuation
+    covers; so at each omega of ``starts`` the central T orbit (``central_orbit``) is taken,
+    and then each T orbit of ``seeds`` (e.g. the orbits a sweep settled on), and unless a
+    branch already passes through it (``SAME_ORBIT_DISTANCE``), it is continued up and down
+    in omega (``continue_orbit``: pseudo-arclength, with LP, PD and, at c = 0, the
+    ``resonances``) until it leaves ``omega_range``, after ``max_points``, where |tr DP|
+    exceeds ``max_trace``, or before an orbit that reaches x > ``max_x`` (within 10 % of the
+    gap by default: a contact in a device, where the map's derivatives grow like
+    (1 - x)^-3). Each branch gets its amplitudes (``orbit_amplitudes``). ``previous`` (a
+    response of the same parameters) contributes its branches first.
+
+    Parameters
+    ----------
+    params : Params
+        The model (its omega is replaced by each start's).
+    omega_range : (float, float)
+        The window.
+    starts : array of float
+        The omegas where branches start from the central T orbit (inside the window; may be
+        empty when ``seeds`` or ``previous`` are given).
+    seeds : sequence of PeriodicOrbit
+        T orbits of these parameters (at any omega in the window) to start branches from.
+    previous : FrequencyResponse, optional
+        Branches already computed.
+    steps_per_period, scheme
+        The discretisation (one N for the whole window: the map is then smooth in omega).
+    max_step, max_points, max_trace, max_x, resonances
+        As for ``continue_orbit``.
+
+    Returns
+    -------
+    FrequencyResponse
+        The branches and the starts skipped.
+    """
+    low, high = (float(w) for w in omega_range)
+    if not 0 < low < high:
+        raise ValueError(f"omega_range = {omega_range} must be (low, high) with 0 < low < high")
+    starts = np.asarray(starts, dtype=float).ravel()
+    if not ((starts >= low) & (starts <= high)).all():
+        raise ValueError(f"starts = {starts} must be omegas inside omega_range = {omega_range}")
+    if starts.size == 0 and not seeds and previous is None:
+        raise ValueError("starts is empty and there are no seeds or previous branches")
+    branches = list(previous.branches) if previous is not None else []
+    skipped = list(previous.skipped) if previous is not None else []
+    orbits = []
+    for omega in starts:
+        try:
+            orbits.append(
+                central_orbit(
+                    params.replace(omega=float(omega)),
+                    steps_per_period=steps_per_period,
+                    scheme=scheme,
+                )
+            )
+        except OrbitNotFound:
+            skipped.append(float(omega))
+    for orbit in [*orbits, *seeds]:
+        omega = float(orbit.params.omega)
+        if orbit.period != 1 or orbit.params != params.replace(omega=omega):
+            raise ValueError(f"seed {orbit.params}, {orbit.period}T: not a T orbit of {params}")
+        if any(_passes_through(b.branch, omega, orbit.points[0]) for b in branches):
+            skipped.append(omega)
+            continue
+        for stop in (low, high):
+            branch = continue_orbit(
+                orbit,
+                "omega",
+                stop,
+                max_step=max_step,
+                max_points=max_points,
+                bounds=(low, high),
+                max_trace=max_trace,
+                max_x=max_x,
+                resonances=resonances,
+            )
+            branches.append(response_branch(branch, omega))
+    return FrequencyResponse(params, (low, high), tuple(branches), tuple(skipped))
+
+
+def doubled_orbits(
+    event: Bifurcation, *, offset: float = 1e-3, distances=(1e-3, 3e-3, 1e-2, 3e-2, 0.1)
+) -> tuple[PeriodicOrbit | None, PeriodicOrbit | None]:
+    """The 2nT orbits next to a period doubling (``event``, kind PD), at p = value (1 - offset)
+    and value (1 + offset) (p the event's parameter): Newton for P^{2n} (``find_orbit``, which
+    refuses an orbit of minimal period n) from the nT point z displaced along the eigenvector
+    e of the multiplier near -1, z +- d e for each d of ``distances`` (the 2nT orbit lies
+    ~sqrt(|p - value|) away). (below, above), None on a side where no guess converged: a
+    generic PD has its 2nT orbits on one side only."""
+    if event.kind != "PD":
+        raise ValueError(f"event.kind = {event.kind!r}: doubled_orbits needs a period doubling")
+    n, N, scheme = event.period, event.steps_per_period, event.scheme
+    sides = []
+    for factor in (1 - offset, 1 + offset):
+        p = event.params.replace(**{event.parameter: event.value * factor})
+        found = None
+        try:
+            base = find_orbit(p, n, event.point, steps_per_period=N, scheme=scheme)
+        except OrbitNotFound:
+            sides.append(None)
+            continue
+        jac = map_jacobian(p, *base.points[0], n, steps_per_period=N, scheme=scheme).jacobian
+        mu, vecs = np.linalg.eig(jac)
+        e = np.real(vecs[:, int(np.argmin(np.abs(mu + 1)))])
+        for d in distances:
+            for sign in (1.0, -1.0):
+                try:
+                    found = find_orbit(
+                        p, 2 * n, base.points[0] + sign * d * e, steps_per_period=N, scheme=scheme
+                    )
+                except OrbitNotFound:
+                    continue
+                break
+            if found is not None:
+                break
+        sides.append(found)
+    return sides[0], sides[1]
+
+
+def switch_branch(event: Bifurcation, bounds: tuple[float, float], **options) -> Branch:
+    """Branch switching at a period doubling: the 2nT branch born at ``event``, continued in
+    the event's parameter away from the PD, from the side where its orbits exist
+    (``doubled_orbits``), to the end of ``bounds`` on that side (``options`` as for
+    ``continue_orbit``). Raises ``OrbitNotFound`` where no 2nT orbit is found on either
+    side."""
+    below, above = doubled_orbits(event)
+    if below is None and above is None:
+        raise OrbitNotFound(
+            f"no {2 * event.period}T orbit next to the PD at {event.parameter} = {event.value:.10g}"
+        )
+    orbit, stop = (below, bounds[0]) if below is not None else (above, bounds[1])
+    try:
+        return continue_orbit(orbit, event.parameter, stop, bounds=bounds, **options)
+    except ValueError as err:  # the 2nT orbit's neighbours in p pull in: P^2n undefined
+        raise OrbitNotFound(
+            f"the {orbit.period}T branch from the PD at {event.parameter} = {event.value:.10g} "
+            f"cannot be continued: {err}"
+        ) from None
+
+
+@dataclass(frozen=True)
+class LineScan:
+    """The T orbit at each value of a parameter line, found independently at each (Newton
+    from one fixed guess, or from the averaged equilibrium: no continuation): its
+    ``monodromies`` DP and ``points`` (NaN where none was found), for a brute-force check of
+    the bifurcation curves."""
+
+    parameter: str
+    values: np.ndarray
+    monodromies: np.ndarray
+    points: np.ndarray
+
+    def crossings(self, kind: str) -> np.ndarray:
+        """Midpoints of the intervals of ``values`` where the test function of ``kind``
+        (``continuation.test_function``) changes sign between two found orbits, and for LP
+        also where the central orbit jumps (its point moves by more than SAME_ORBIT_DISTANCE,
+        or it is lost): at a fold the branch it was on ends, and Newton from the averaged
+        equilibrium lands on another branch."""
+        g = np.array(
+            [np.nan if np.isnan(m).any() else test_function(kind, m) for m in self.monodromies]
+        )
+        ok = np.isfinite(g[:-1]) & np.isfinite(g[1:])
+        hit = ok & (np.sign(g[:-1]) != np.sign(g[1:]))
+        if kind == "LP":
+            step = np.hypot(*np.diff(self.points, axis=0).T)
+            hit |= ~(step < SAME_ORBIT_DISTANCE)  # a jump, or a NaN on either side
+        i = np.flatnonzero(hit)
+        return (self.values[i] + self.values[i + 1]) / 2
+
+
+def line_scan(
+    params: Params,
+    parameter: str,
+    values: ArrayLike,
+    *,
+    steps_per_period: int,
+    guess: ArrayLike | None = None,
+) -> LineScan:
+    """The T orbit of ``params`` at each of ``values`` of ``parameter``, each by its own Newton
+    (``find_orbit``) from ``guess`` (refusing an orbit more than 0.05 from it), or where
+    ``guess`` is None the central T orbit (``central_orbit``), as a ``LineScan``. From a
+    bifurcation's point, the scan follows that bifurcation's branch on both sides of it: at a
+    fold, Newton finds no orbit near the guess past it."""
+    values = np.asarray(values, dtype=float)
+    monodromies = np.full((values.size, 2, 2), np.nan)
+    points = np.full((values.size, 2), np.nan)
+    for i, value in enumerate(values):
+        p = params.replace(**{parameter: float(value)})
+        try:
+            if guess is None:
+                orbit = central_orbit(p, steps_per_period=steps_per_period)
+            else:
+                orbit = find_orbit(p, 1, guess, steps_per_period=steps_per_period,
+                                   max_distance=0.05)  # fmt: skip
+        except OrbitNotFound:
+            continue
+        monodromies[i], points[i] = orbit.monodromy, orbit.points[0]
+    return LineScan(parameter, values, monodromies, points)

@@ -1,0 +1,168 @@
+"""The figures of the frequency response (notebook 09), each from the result objects that
+compute them."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..plotting import STABILITY_COLORS
+
+if TYPE_CHECKING:
+    from ..orbits.continuation import BifurcationCurve, Branch
+    from ..orbits.response import FrequencyResponse, LinearResponse
+    from ..sweep import Sweep
+
+EVENT_STYLE = {"LP": ("o", "#1f77b4"), "PD": ("s", "#d62728")}  # marker, colour of each kind
+# the resonances of a forced oscillator, as multiples of omega_0: super- and subharmonic
+RESONANCES = ((1 / 3, r"$\omega_0/3$"), (1 / 2, r"$\omega_0/2$"), (1, r"$\omega_0$"))
+RESONANCES += ((2, r"$2\omega_0$"), (3, r"$3\omega_0$"))
+
+
+def _branch(ax, branch: Branch, y: np.ndarray, *, lw: float = 1.2, label: bool = False) -> None:
+    """A branch: stable parts solid, unstable dashed."""
+    stable = branch.stable
+    w = branch.values
+    for on, style in ((True, "-"), (False, "--")):
+        sel = stable if on else ~stable
+        # break the line where the stability changes, so that the two parts do not join
+        yy = np.where(sel, y, np.nan)
+        ax.plot(
+            w, yy, style, color=STABILITY_COLORS[on], lw=lw if on else 0.7,
+            label=("stable" if on else "unstable") if label else None,
+        )  # fmt: skip
+
+
+def frequency_response(
+    responses: dict[float, FrequencyResponse],
+    linear: dict[float, LinearResponse],
+    doubled: dict[float, list[Branch]],
+) -> plt.Figure:
+    """Per damping: the first-harmonic amplitude |X_1| and the peak max|x| of the T orbits
+    against omega (stable solid, unstable dashed), every located LP and PD, the 2T branches
+    switched onto at the PDs, the linear response, and the resonances k omega_0 (k = 1/3, 1/2,
+    1, 2, 3; omega_0 of the linear response) marked at the top."""
+    fig, axes = plt.subplots(2, len(responses), figsize=(5.0 * len(responses), 6.0), sharex=True)
+    axes = np.atleast_2d(axes.T).T if len(responses) == 1 else axes
+    for col, (c, fr) in enumerate(responses.items()):
+        top, bottom = axes[0, col], axes[1, col]
+        for i, b in enumerate(fr.branches):
+            _branch(top, b.branch, b.harmonic, label=i == 0)
+            _branch(bottom, b.branch, b.peak)
+        for k, branch in enumerate(doubled.get(c, [])):
+            bottom.plot(branch.values, np.abs(branch.points[:, 0]), ":", color="#8c564b", lw=0.9,
+                        label="2T branch |x(0)|" if k == 0 else None)  # fmt: skip
+        w = np.linspace(*fr.omega_range, 600)
+        top.plot(w, linear[c].amplitude(w), ":", color="0.5", lw=0.8, label="linear response")
+        for e in fr.events:
+            colour = EVENT_STYLE.get(e.kind, ("^", "k"))[1]
+            for ax in (top, bottom):
+                ax.axvline(e.value, color=colour, lw=0.4, alpha=0.6)
+        for kind, (_, colour) in EVENT_STYLE.items():
+            top.plot([], [], "-", color=colour, lw=0.8, label=kind)
+        top.set_yscale("log")
+        for k, name in RESONANCES:
+            w_k = k * linear[c].omega_0
+            if fr.omega_range[0] <= w_k <= fr.omega_range[1]:
+                top.axvline(w_k, color="0.6", ls=":", lw=0.6)
+                top.text(w_k, 1.0, name, transform=top.get_xaxis_transform(), fontsize=6,
+                         ha="center", va="bottom")  # fmt: skip
+        top.set_title(f"c = {c:g}", fontsize=9, pad=12)
+        top.set_ylabel(r"$|X_1|$ (first harmonic)")
+        bottom.set_ylabel(r"max $|x|$ over the orbit")
+        bottom.set_xlabel(r"$\omega$")
+        top.legend(fontsize=6, loc="upper right")
+        if doubled.get(c):
+            bottom.legend(fontsize=6, loc="upper right")
+    fig.tight_layout()
+    return fig
+
+
+def sweep(
+    sweeps: dict[tuple[float, str], Sweep], responses: dict[float, FrequencyResponse]
+) -> plt.Figure:
+    """The stroboscopic bifurcation diagram x(kT) of the up and down sweeps against omega, per
+    damping, over the continued T branches' x(0) (stable solid, unstable dashed), with the
+    sweeps' pull-in bands shaded."""
+    dampings = sorted({c for c, _ in sweeps})
+    fig, axes = plt.subplots(len(dampings), 1, figsize=(9.0, 3.2 * len(dampings)), squeeze=False)
+    colours = {"up": "#1f77b4", "down": "#ff7f0e"}
+    for ax, c in zip(axes[:, 0], dampings, strict=True):
+        for b in responses[c].branches:
+            _branch(ax, b.branch, b.branch.points[:, 0], lw=0.8)
+        for direction in ("up", "down"):
+            s = sweeps[c, direction]
+            w = np.repeat(s.omegas, s.keep)
+            ax.plot(w, s.points[:, :, 0].ravel(), ".", ms=1.0, mew=0, color=colours[direction])
+            ax.plot([], [], ".", ms=4, color=colours[direction], label=f"sweep {direction}")
+            for lo, hi in s.pull_in_band:
+                ax.axvspan(lo, hi, color=colours[direction], alpha=0.15, lw=0)
+        ax.set_ylim(-1.0, 1.0)
+        ax.set_ylabel(r"$x(kT)$")
+        ax.set_title(f"c = {c:g}: sweeps (shaded: pulled in)", fontsize=9)
+        ax.legend(fontsize=6, loc="lower right")
+    axes[-1, 0].set_xlabel(r"$\omega$")
+    fig.tight_layout()
+    return fig
+
+
+def integrity(table: dict, events: list, c: float) -> plt.Figure:
+    """Integrity curves along the stable T branch: GIM and IF of its basin against omega, with
+    the branch's bifurcations marked."""
+    fig, ax = plt.subplots(figsize=(6.0, 3.2))
+    order = np.argsort(table["omega"])
+    w = np.asarray(table["omega"])[order]
+    ax.plot(w, np.asarray(table["gim"])[order], "o-", ms=3, label="GIM (share of the grid)")
+    ax.plot(w, np.asarray(table["if"])[order], "s-", ms=3, label="IF (largest disc radius)")
+    for e in events:
+        if w.min() <= e.value <= w.max():
+            ax.axvline(e.value, color=EVENT_STYLE.get(e.kind, ("", "k"))[1], lw=0.6, ls=":")
+    ax.set_xlabel(r"$\omega$")
+    ax.set_ylim(bottom=0)
+    ax.set_title(f"the T orbit's basin along the frequency response, c = {c:g}", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def chart(
+    atlas: dict,
+    omegas: np.ndarray,
+    fs: np.ndarray,
+    curves: dict[str, list[BifurcationCurve]],
+    damped: dict[str, list[BifurcationCurve]],
+    omega_range: tuple[float, float],
+) -> plt.Figure:
+    """The (omega, f) chart. Left: notebook 07's safe fraction at c = 0 on its own grid, under
+    the c = 0 bifurcation curves ``curves`` (each a list of pieces: f along, omega solved).
+    Right: the curves ``damped`` (the primary resonances at c > 0) over ``omega_range``, with
+    the atlas window outlined."""
+    fig, (ax, wide) = plt.subplots(1, 2, figsize=(11.0, 4.5), width_ratios=(1.2, 1.0))
+    dw, df = np.diff(omegas).mean() / 2, np.diff(fs).mean() / 2
+    extent = (omegas[0] - dw, omegas[-1] + dw, fs[0] - df, fs[-1] + df)
+    im = ax.imshow(
+        atlas["safe_fraction"].T, origin="lower", extent=extent, aspect="auto", cmap="Greens",
+        vmin=0, vmax=1,
+    )  # fmt: skip
+    fig.colorbar(im, ax=ax, label="safe (bounded) fraction, c = 0 (notebook 07)")
+    styles = ["k-", "r--", "b-.", "m:", "c-", "y--"]
+    for target, group in ((ax, curves), (wide, damped)):
+        for (label, pieces), style in zip(group.items(), styles, strict=False):
+            for i, curve in enumerate(pieces):
+                target.plot(curve.values, curve.stations, style, lw=1.2,
+                            label=label if i == 0 else None)  # fmt: skip
+        target.set_xlabel(r"$\omega$")
+        target.set_ylabel("f")
+        target.legend(fontsize=6, loc="upper left")
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_title("over the safety atlas (c = 0)", fontsize=9)
+    corner, width, height = (extent[0], extent[2]), extent[1] - extent[0], extent[3] - extent[2]
+    wide.add_patch(plt.Rectangle(corner, width, height, fill=False, ec="0.4", ls=":", lw=0.8))
+    wide.set_xlim(*omega_range)
+    wide.set_ylim(0, extent[3] * 1.1)
+    wide.set_title("the resonances' LP and PD curves (dotted: the atlas window)", fontsize=9)
+    fig.tight_layout()
+    return fig
