@@ -325,7 +325,7 @@ CLAIMS: list[Claim] = [
     Claim(
         "pull-in bands in the finding",
         README,
-        r"superharmonic resonances \((0\.354)-(0\.439) up\) and at the primary fold's jump "
+        r"omega_0/3 and omega_0/2 \((0\.354)-(0\.439) up\) and at the primary fold's jump "
         r"\((0\.853)-(0\.860) up, c = 1e-3\)",
         lambda: _bands(0.001, "up")[2:6],
     ),
