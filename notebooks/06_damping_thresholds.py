@@ -203,8 +203,8 @@ out.figure(figures.damping_bifurcation(rows, PAPER), "damping_bifurcation")
 # at omega = `study_omega` for n = 3 .. `period_max` and fit both a power law c* ~ n^b (the claim
 # is b = -1) and an exponential c* ~ exp(-k n) (`damping_vs_period`). These c* are at N, with
 # the step-error estimate |c(N) - c(2N)| (`c_fold_error`; empty where the fold cannot be
-# refined at 2N and 4N: the 11T and 19T folds and the smaller 15T one, whose values are not
-# step-converged).
+# refined at 2N and 4N: the 11T, 16T and 19T folds and the smaller 15T one, whose values are
+# not step-converged).
 
 # %%
 study = damping_vs_period(section4(cfg.study_omega), cfg.period_max, steps_per_period=N)
@@ -230,7 +230,7 @@ out.figure(figures.damping_vs_period(study, PAPER, cfg.study_omega), "damping_vs
 # The claim fails. Across the elliptic symmetric orbits of periods 3-20 at omega = 1.21,
 # c* spans eight orders of magnitude and is not a function of n (an 18T orbit has c* ~ 1e-3,
 # above the 4T one; 11T and 19T orbits die below 1e-7); neither a power law nor an exponential
-# in n fits (rms residual of log c* ~ 4.7). The paper's four points happen to decrease with n.
+# in n fits (rms residual of log c* ~ 4.4). The paper's four points happen to decrease with n.
 # What sets c* is how strongly the resonance is forced, i.e. the width of its island chain.
 
 # %% [markdown]

@@ -858,7 +858,7 @@ NOT_CHECKED: list[tuple[str, str, str]] = [
         "one-off perturbation studies of the chaotic layer's fates (no table)",
     ),
     (README + "|" + NB08, r"95 %", "the confidence level of the intervals"),
-    (NB06, r"rms residual of log c\* ~ 4\.7", "printed by the notebook's cell, no table"),
+    (NB06, r"rms residual of log c\* ~ 4\.4", "printed by the notebook's cell, no table"),
     (NB07, r"0\.91-0\.94 at 2000", "the atlas at 2000 periods, measured once (no table)"),
     (NB08, r"~1e-7 per period", "the integrator's one-period error (README, make bench)"),
     (

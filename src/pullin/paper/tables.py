@@ -337,13 +337,13 @@ SCHEMA: dict[str, dict[str, Column]] = {
     },
     "damping_vs_period": {
         "period": GIVEN,
-        # the folds below 1e-7 (11T, 15T, 19T) cannot be refined at 2N and 4N: critical_damping
-        # at 2N moves them by +15 % (15T), -41 % and -65 % (19T; at 4N by factors of 19 and
-        # 115) or finds none (11T)
+        # the folds below 1e-7 (11T, 15T, 19T) and the 16T one (5e-6) cannot be refined at 2N
+        # and 4N: critical_damping at 2N moves them by +15 % (15T), -41 % and -65 % (19T; at 4N
+        # by factors of 19 and 115) or finds none (11T, 16T)
         "c_fold": relative(
             0.5,
-            "c* at N: above 1e-5 to 2.7e-4 (c_fold_error), below 1e-7 not step-converged (no "
-            "c_fold_error): 3 digits, as the log-log study of c* against n needs",
+            "c* at N: 2e-9 to 2.7e-4 relative where c_fold_error is given, not step-converged "
+            "where it is empty: 3 digits, as the log-log study of c* against n needs",
         ),
         "c_fold_error": FOLD_ERROR,
         "x": pinned("orbit_end"),
