@@ -46,9 +46,8 @@ class ResponseExplorer(Explorer):
             "resolution": slider("resolution", resolution, 8, 128, 8, integer=True),
             "periods": slider("periods", periods, 10, 5000, 10, integer=True),
         }
-        super().__init__(controls, (10.0, 6.0), ncols=2, delay=delay)
-        self.curve_ax, self.detail_ax = self.axes
-        self.figure.clf()
+        super().__init__(controls, (10.0, 6.0), delay=delay)
+        self.figure.clf()  # the frame's one axes replaced by a curve over three panels
         grid = self.figure.add_gridspec(2, 3)
         self.curve_ax = self.figure.add_subplot(grid[0, :])
         self.orbit_ax = self.figure.add_subplot(grid[1, 0])
