@@ -46,8 +46,11 @@ $(STAMP): environment.lock pyproject.toml
 	$(PY) -c "import numba, numpy, pullin; print('env ok: numba', numba.__version__, 'numpy', numpy.__version__)"
 	touch $@
 
-test: env browser ghostscript ## run the test suite (small grids; builds the env, installs chromium and ghostscript if missing)
-	$(PY) -m pytest
+# two pytest-xdist workers, one per core: each test file on one worker (its module fixtures once),
+# the notebooks' quick run shared by test_notebooks.py and test_report.py (tests/conftest.py)
+TEST_WORKERS ?= 2
+test: env browser ghostscript ## run the test suite (small grids, 2 workers; builds the env, installs chromium and ghostscript if missing)
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 # the end-to-end tests drive Debian's chromium (playwright from the lock downloads no browser)
 browser: ## install Debian's chromium for the browser tests if it is missing (apt-get; root or sudo)
@@ -65,8 +68,18 @@ ghostscript: ## install Debian's ghostscript (PDF comparison in reproduce and th
 	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq ghostscript >/dev/null; }
 	@echo "ghostscript $$(gs --version)"
 
-figures: $(EXECUTED) ## run every notebook: figures/ (PROFILE=paper), figures/quick/ (quick), build/figures/<profile>/ (others)
+# two notebooks at once (FIGURE_JOBS): most of 01, 02, 06 and 09 is serial Python (Newton,
+# SciPy), which the second core would otherwise leave idle; notebook 09 waits for 07, whose
+# atlas tiles it reads from the cache
+FIGURE_JOBS ?= 2
+figures: | $(STAMP) ## run every notebook: figures/ (PROFILE=paper), figures/quick/ (quick), build/figures/<profile>/ (others)
+	@$(MAKE) --no-print-directory --jobs=$(FIGURE_JOBS) --output-sync=line executed PROFILE=$(PROFILE)
 	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"
+
+.PHONY: executed
+executed: $(EXECUTED)
+
+build/executed/$(PROFILE)/09_frequency_response.ipynb: | build/executed/$(PROFILE)/07_integrity.ipynb
 
 # a notebook reruns when its content stamp changed; the executed copy appears only when the
 # whole run succeeded, so an interrupted `make figures` resumes at that notebook

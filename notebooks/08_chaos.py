@@ -61,6 +61,7 @@ chain_periods: list[int] = [3, 5, 7, 8, 11]  # island chains nT to check the pla
 standard_grid: int = 12  # starts per axis on the standard map's torus
 standard_half: int = 10000  # half the iterates of each standard-map orbit
 steps_per_period: int = 128  # steps per period (the step check below)
+stop_after: int = 1  # stop a start once REGULAR and settled at this many checkpoints (0: never)
 step_grid: int = 16  # initial conditions per axis of the step check
 step_periods: int = 400  # its horizon
 
@@ -85,7 +86,7 @@ from pullin.plotting import apply_style
 counts = ("omegas_grid", "line_starts", "standard_grid", "step_grid")
 horizons = ("omegas_periods", "standard_half", "step_periods")
 ranges = dict.fromkeys(counts, (2, 4000)) | dict.fromkeys(horizons, (10, 10**6))
-cfg = check_parameters(globals(), ranges=ranges | {"chain_periods": (1, 60)})
+cfg = check_parameters(globals(), ranges=ranges | {"chain_periods": (1, 60), "stop_after": (0, 20)})
 apply_style()
 out = Outputs(
     cfg.figure_dir,
@@ -94,6 +95,8 @@ out = Outputs(
     tables=["chaos_fractions", "chaos_chains", "chaos_standard", "chaos_step_check"],
 )
 N = cfg.steps_per_period
+stop_after = cfg.stop_after or None
+options = dict(steps_per_period=N, stop_after=stop_after)  # the label maps and the step check
 
 
 def section4(om):
@@ -104,8 +107,8 @@ def labelled(om, n, periods):
     """``classify`` of an n x n grid of the domain at omega = om (cached on disk)."""
     p, xs, vs = section4(om), np.linspace(*cfg.x_range, n), np.linspace(*cfg.v_range, n)
     X, V = np.meshgrid(xs, vs)
-    inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N}
-    compute = lambda: classify(p, X, V, periods, steps_per_period=N, progress=True)  # noqa: E731
+    inputs = {"params": p, "x0": X, "v0": V, "periods": periods, "N": N, "stop": stop_after}
+    compute = lambda: classify(p, X, V, periods, **options, progress=True)  # noqa: E731
     return xs, vs, cached_result("chaos", inputs, compute, code="pullin.chaos")
 
 
@@ -114,6 +117,15 @@ def labelled(om, n, periods):
 #
 # Each map is cached on disk under its parameters and the code version; the bracket table has
 # one row per map and checkpoint (`bounded` is the finite-horizon bounded fraction).
+#
+# **The early stop** (`stop_after`, 1 in both profiles): a start that is REGULAR at a checkpoint
+# with more than 7.5 digits and MEGNO below 2.2 stops there and keeps the label, its
+# indicators and its bounded fate at the later checkpoints. So every label it changes is a
+# start that the full run would have called UNDECIDED or CHAOTIC later: the change of the
+# regular fraction at a horizon counts them exactly. Measured against the full run (every start
+# to 5000 periods) on Fig. 3's 500 x 500 grid, it is below the pin of the regular fraction
+# (0.5 %) at every checkpoint; the table and its derivation are in
+# `pullin/chaos/CALIBRATION.md` (section 8). `stop_after: 0` runs the full horizon.
 
 # %%
 p = section4(cfg.omega)
@@ -122,6 +134,10 @@ with cfg.requires("the central T orbit inside the domain"):
 xs, vs, main = labelled(cfg.omega, cfg.grid, cfg.periods)
 cfg.premise(np.mean(main.fate == 0) > 0, "every start of the grid pulls in or escapes")
 print("labels at the horizon:", main.counts())
+print(
+    f"stopped as REGULAR before the horizon: {int(main.stopped.sum())} of {main.fate.size}; "
+    f"trajectory-periods {main.work_periods} ({main.work_periods / main.fate.size:.0f} per start)"
+)
 chains = [symmetric_orbits(p, n, tuple(cfg.x_range), steps_per_period=N) for n in cfg.chain_periods]
 elliptic = [o for found in chains for o in found if o.stable]
 title = rf"$\omega$ = {cfg.omega}, c = 0, {cfg.grid}$^2$ ICs, labels at {main.horizons[-1]} periods"
@@ -167,6 +183,8 @@ for what, (k, n) in false_regular.items():
 
 # %%
 line_x = np.linspace(*cfg.x_range, cfg.line_starts)
+# every start of the line to the horizon (no early stop): the plateaus need the rotation
+# numbers converged to the lock tolerance, which a stop at 7.5 digits can leave short of it
 line = classify(p, line_x, 0.0 * line_x, cfg.periods, steps_per_period=N, progress=False)
 rows, found = chain_check(p, elliptic, line_x, line, N)
 out.table("chaos_chains", rows)
@@ -204,7 +222,9 @@ Xs, Vs = np.meshgrid(
 
 
 def fractions_at(n):
-    res = classify(p, Xs, Vs, cfg.step_periods, steps_per_period=n, progress=False)
+    res = classify(
+        p, Xs, Vs, cfg.step_periods, steps_per_period=n, stop_after=stop_after, progress=False
+    )
     return {"REGULAR": res.fractions()["REGULAR"], "bounded": float(np.mean(res.fate == 0))}
 
 

@@ -20,3 +20,39 @@ def paper():
 def small_grid():
     """A 30 x 30 grid over Fig. 3's domain (-0.4, 0.55) x (-0.4, 0.4)."""
     return np.meshgrid(np.linspace(-0.4, 0.55, 30), np.linspace(-0.4, 0.4, 30))
+
+
+@pytest.fixture(scope="session")
+def quick_run(tmp_path_factory):
+    """Every notebook executed once under the quick profile, in notebook order, into a fresh
+    folder: per notebook its figures folder (``figures/<stem>``) and the executed .ipynb
+    (``executed/``), with one fresh cache (so notebook 09 reads notebook 07's atlas tiles as
+    ``make figures`` does). tests/test_notebooks.py checks what each wrote, tests/test_report.py
+    builds the report from the executed notebooks. A notebook that fails is recorded, not
+    raised here: its own test raises it. Returns (base folder, {stem: exception or None})."""
+    from pullin.paper.pipeline import execute, notebooks
+
+    base = tmp_path_factory.mktemp("quick_run")
+    errors = {}
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("PULLIN_CACHE_DIR", str(base / "cache"))  # computed, not reused
+        for notebook in notebooks():
+            try:
+                execute(
+                    notebook, "quick", figures=base / "figures" / notebook.stem,
+                    executed=base / "executed",
+                )  # fmt: skip
+                errors[notebook.stem] = None
+            except Exception as error:
+                errors[notebook.stem] = error
+    return base, errors
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under pytest-xdist (``make test``: -n 2 --dist loadgroup) each test file runs on one
+    worker, so its module fixtures are computed once; the tests of the quick run
+    (test_notebooks.py, test_report.py) share one worker and one ``quick_run``."""
+    for item in items:
+        name = item.path.name
+        group = "quick_run" if name in ("test_notebooks.py", "test_report.py") else name
+        item.add_marker(pytest.mark.xdist_group(group))

@@ -7,11 +7,11 @@ import llvmlite.binding as ll
 from numba import njit, prange, types
 
 from pullin.integrate import run_ensemble
-from pullin.paper import bench
+from pullin.paper import bench, machine
 
 
 def test_machine_facts_keys_and_flags():
-    facts = bench.machine_facts()
+    facts = machine.machine_facts()
     assert set(facts) == {
         "cpu",
         "logical_cores",
@@ -24,7 +24,7 @@ def test_machine_facts_keys_and_flags():
     assert facts["cpu"] and facts["target_cpu"] and facts["logical_cores"] >= 1
     # an independent source: LLVM reads CPUID itself, /proc/cpuinfo is the kernel's view
     host = ll.get_host_cpu_features()
-    llvm = [f for f in bench.VECTOR_FLAGS if host.get(bench.LLVM_FLAG_NAMES.get(f, f), False)]
+    llvm = [f for f in machine.VECTOR_FLAGS if host.get(machine.LLVM_FLAG_NAMES.get(f, f), False)]
     assert facts["extensions"] == llvm
 
 

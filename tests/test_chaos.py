@@ -37,6 +37,7 @@ from pullin.chaos import (
     weighted_birkhoff_digits,
 )
 from pullin.chaos.birkhoff import max_gap
+from pullin.chaos.calibration.classify_stop import frozen_after_settling, rule_row
 from pullin.chaos.early import stop_ladder
 from pullin.chaos.standard import standard_orbit
 from pullin.chaos.summary import chain_check
@@ -204,6 +205,37 @@ def test_classify_trajectories_are_scans_bit_for_bit(p13, grid16, labelled):
     assert_array_equal(labelled.label[~bounded], Chaos.PULL_IN)  # no escape on this domain
     b = labelled.bracket()
     assert (b["regular"] <= b["bounded"]).all() and b["bounded"][-1] == bounded.mean()
+
+
+@pytest.mark.parametrize("k", [1, 2])
+def test_classify_stop_after_is_the_full_run_frozen_at_the_stop(p13, grid16, labelled, k):
+    """A start REGULAR at k successive checkpoints stops there: its stop and labels are those
+    derived from the full run, it keeps the label and indicators of its stop, every start not
+    stopped has the full run's fate, exit period, amplitude, state and indicators exactly, and
+    the trajectory-periods are those of the derivation."""
+    early = classify(p13, *grid16, 2000, stop_after=k, progress=False)
+    stop, labels = frozen_after_settling(labelled, k)
+    assert_array_equal(early.stop_period, stop)
+    assert_array_equal(early.checkpoint_labels, labels)
+    s = early.stopped
+    assert 20 < s.sum() < labelled.counts()["REGULAR"] + 1
+    for name in ("fate", "exit_period", "amplitude", "x", "v", "checkpoint_megno"):
+        assert_array_equal(getattr(early, name)[~s], getattr(labelled, name)[~s], err_msg=name)
+    at = np.searchsorted(early.horizons, early.stop_period[s])
+    rows = np.flatnonzero(s.ravel())
+    full_rot = labelled.checkpoint_rotation.reshape(-1, early.horizons.size)
+    assert_array_equal(early.rotation.ravel()[rows], full_rot[rows, at])
+    assert (early.fate[s] == Fate.BOUNDED).all()
+    cost = np.where(s, early.stop_period, np.where(labelled.fate != 0, labelled.exit_period, 2000))
+    assert early.work_periods == cost.sum() < labelled.work_periods
+    with pytest.raises(ValueError, match="stopped as REGULAR"):
+        early.as_scan()
+    with pytest.raises(ValueError, match="stop_after"):
+        classify(p13, 0.1, 0.0, 400, stop_after=0)
+    row = rule_row(labelled, k, 7.5, 2.2)  # CALIBRATION.md section 8's table, from the full run
+    assert row["stopped"] == s.sum() and row["work_ratio"] == pytest.approx(
+        early.work_periods / labelled.work_periods, abs=1e-4
+    )
 
 
 def test_classify_indicators_match_the_array_versions(p13):

@@ -858,6 +858,20 @@ NOT_CHECKED: list[tuple[str, str, str]] = [
         "one-off perturbation studies of the chaotic layer's fates (no table)",
     ),
     (README + "|" + NB08, r"95 %", "the confidence level of the intervals"),
+    (
+        README + "|" + NB08,
+        r"more than 7\.5 digits and MEGNO below 2\.2|the pin is 0\.5 %|"
+        r"regular fraction\n?\(0\.5 %\)",
+        "the thresholds of classify's early stop (SETTLED_DIGITS, SETTLED_MEGNO) and the pin "
+        "of the regular fraction (pullin.paper.pins)",
+    ),
+    (
+        README,
+        r"(?s)the map took\s+0\.41 of the full run's.*?of a 100 x 100 sample",
+        "the early stop against the previous commit's full run, measured once, and the 100^2 "
+        "sample of src/pullin/chaos/calibration/classify_stop.csv (CALIBRATION.md section 8; "
+        "tests/test_chaos.py checks the stop against the full run on a small grid)",
+    ),
     (NB06, r"rms residual of log c\* ~ 4\.4", "printed by the notebook's cell, no table"),
     (NB07, r"0\.91-0\.94 at 2000", "the atlas at 2000 periods, measured once (no table)"),
     (NB08, r"~1e-7 per period", "the integrator's one-period error (README, make bench)"),

@@ -71,11 +71,15 @@ def _check_outputs(directory: Path, name: str) -> dict:
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_runs_under_the_quick_profile(notebook, tmp_path, monkeypatch):
-    monkeypatch.setenv("PULLIN_CACHE_DIR", str(tmp_path / "cache"))  # computed, not reused
-    figures = tmp_path / "figures"
-    executed = execute(notebook, "quick", figures=figures, executed=tmp_path / "executed")
-    assert executed.is_file() and executed.name == f"{notebook.stem}.ipynb"
+def test_notebook_runs_under_the_quick_profile(notebook, quick_run):
+    """The notebook ran end to end (``quick_run``: fresh cache) and wrote exactly what its
+    manifest declares, each file sound."""
+    base, errors = quick_run
+    if errors[notebook.stem] is not None:
+        raise errors[notebook.stem]
+    figures = base / "figures" / notebook.stem
+    executed = base / "executed" / f"{notebook.stem}.ipynb"
+    assert executed.is_file()
     manifest = _check_outputs(figures, notebook.stem)
     on_disk = {p.name for p in figures.iterdir()} - {f"{notebook.stem}.manifest.json"}
     assert on_disk == set(manifest["files"]), "undeclared or temporary files left behind"

@@ -219,12 +219,21 @@ def test_the_early_stop_at_the_paper_horizon_keeps_the_full_horizon_picture():
 
 
 def test_regular_fraction_on_a_small_grid():
-    """Notebook 08's labels on a 40 x 40 grid of Fig. 3's domain at 2000 periods (its step
-    check: N = 128 -> 256 moves 4 of 1600 labels; 8 of tolerance)."""
+    """Notebook 08's labels on a 40 x 40 grid of Fig. 3's domain at 2000 periods, with its
+    early stop: the regular and bounded fractions of its committed step check (N = 128 -> 256
+    moves 4 of 1600 labels; 8 of tolerance)."""
+    paper = yaml.safe_load((ROOT / "params" / "paper" / "08_chaos.yaml").read_text())
     X, V = np.meshgrid(np.linspace(-0.4, 0.55, 40), np.linspace(-0.4, 0.4, 40))
-    res = classify(section4(1.3), X, V, 2000, steps_per_period=steps("08_chaos"))
+    res = classify(
+        section4(1.3), X, V, 2000, steps_per_period=steps("08_chaos"),
+        stop_after=paper["stop_after"] or None,
+    )  # fmt: skip
     fractions = res.fractions()
-    pin(fractions["REGULAR"], 0.57375, "regular_fraction")
+    check = read_table(ROOT / "figures" / "chaos_step_check.csv")
+    committed = dict(zip(check["quantity"], check["at_N"], strict=True))
+    assert (paper["step_grid"], paper["step_periods"]) == (40, 2000)
+    pin(fractions["REGULAR"], committed["REGULAR"], "regular_fraction")
+    pin(np.mean(res.fate == 0), committed["bounded"], "regular_fraction")
     pin(fractions["CHAOTIC"], 0.034375, "regular_fraction")
     pin(fractions["PULL_IN"], 0.305625, "regular_fraction")
     assert fractions["ESCAPED"] == 0.0

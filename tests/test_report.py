@@ -1,8 +1,8 @@
 """The reproduction report (``make report``, ``pullin.paper.report``) in a real browser.
 
-The quick profile's notebooks are brought up to date by ``make figures PROFILE=quick`` in the
-project (make reruns only those whose content stamp changed: a no-op when they are fresh,
-about 2 minutes from scratch), the report is built from them into a temporary folder, twice
+The quick profile's notebooks are executed once per test session (``quick_run`` in
+conftest.py, which tests/test_notebooks.py checks too), the report is built from them into a
+temporary folder, twice
 (the bytes must agree), and Debian's headless Chromium, driven by playwright with the flags of
 tests/chromium.py, opens the index and every page from file://: every <img> loads, every
 link is relative and resolves inside the build (anchors included), nothing is fetched from
@@ -13,8 +13,6 @@ import html
 import json
 import os
 import re
-import subprocess
-import sys
 import urllib.parse
 from pathlib import Path
 
@@ -23,6 +21,7 @@ import pytest
 from playwright.sync_api import sync_playwright
 
 import chromium
+from pullin.paper.machine import machine_facts, machine_line
 from pullin.paper.pipeline import ROOT, figure_dir, notebooks
 from pullin.paper.report import (
     build,
@@ -34,27 +33,16 @@ from pullin.paper.report import (
 )
 
 PROFILE = "quick"
-EXECUTED = ROOT / "build" / "executed" / PROFILE
 
 
 @pytest.fixture(scope="module")
-def executed() -> Path:
-    """The quick profile's executed notebooks, made current by make (its content stamps decide
-    which are stale). ``-o .venv/.installed`` and ``PY``: make never rebuilds the environment
-    this test runs in, and runs the notebooks with this interpreter."""
-    command = [
-        "make",
-        "--no-print-directory",
-        "-o",
-        ".venv/.installed",
-        "figures",
-        f"PROFILE={PROFILE}",
-        f"PY={sys.executable}",
-    ]
-    run = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=1200)
-    if run.returncode:
-        pytest.fail(f"{' '.join(command)} failed:\n{(run.stdout + run.stderr)[-4000:]}")
-    return EXECUTED
+def executed(quick_run) -> Path:
+    """The quick profile's executed notebooks (``quick_run``: every notebook, fresh cache)."""
+    base, errors = quick_run
+    failed = {k: v for k, v in errors.items() if v is not None}
+    if failed:
+        pytest.fail(f"notebooks failed under the quick profile: {failed}")
+    return base / "executed"
 
 
 @pytest.fixture(scope="module")
@@ -85,12 +73,17 @@ def test_the_readme_is_the_one_source_of_the_index(report):
     assert pages == sorted(["index.html", *(f"{nb.stem}.html" for nb in notebooks())])
 
 
-def test_pages_carry_the_commit_and_the_date_of_the_run(report, executed):
+def test_pages_carry_the_commit_the_date_and_the_cpu_of_the_run(report, executed):
+    """Each page's run box: when the run finished, after how long, on which CPU (its model and
+    vector extensions, as /proc/cpuinfo names them), at which commit."""
     revision = commit()
+    cpu = machine_facts()
     for nb in notebooks():
         page = (report / f"{nb.stem}.html").read_text()
         ran = nbformat.read(executed / f"{nb.stem}.ipynb", as_version=4)
         assert f"run finished {run_date(ran.metadata.papermill.end_time)}" in page
+        assert f"on {html.escape(machine_line(cpu))}" in page
+        assert cpu["cpu"] and all(e in page for e in cpu["extensions"])
         assert revision in page
     assert revision in (report / "index.html").read_text()
 

@@ -17,3 +17,4 @@ standard_half: 10000
 steps_per_period: 128
 step_grid: 40
 step_periods: 2000
+stop_after: 1

@@ -143,16 +143,22 @@ def force(x, V2, alpha, cubic):
 
 
 @njit(cache=True, inline="always")
-def force_and_derivative(x, V2, alpha, cubic):
-    """``force`` (the same arithmetic) and its x-derivative -h'(x) + 2 V^2 / (1 - x)^3 (0
-    outside the clip, where the force is flat)."""
-    f = force(x, V2, alpha, cubic)
+def force_derivative(x, V2, alpha, cubic):
+    """The x-derivative of ``force``, -h'(x) + 2 V^2 / (1 - x)^3 (0 outside the clip, where
+    the force is flat)."""
     # evaluated at the clipped x (equal to x where it is kept) and then selected, without a
     # branch, so that the lane loops of the tangent map vectorise
     xs = min(max(x, X_FAR), X_CLIP)
     d = 1.0 - xs
     dfx = -(1.0 - 2.0 * alpha * abs(xs) + 3.0 * cubic * xs * xs) + 2.0 * V2 / (d * d * d)
-    return f, dfx if X_FAR <= x <= X_CLIP else 0.0
+    inside = (x >= X_FAR) & (x <= X_CLIP)  # one select: a chained comparison would branch
+    return dfx if inside else 0.0
+
+
+@njit(cache=True, inline="always")
+def force_and_derivative(x, V2, alpha, cubic):
+    """``force`` and ``force_derivative`` (the same arithmetic)."""
+    return force(x, V2, alpha, cubic), force_derivative(x, V2, alpha, cubic)
 
 
 @dataclass(frozen=True)

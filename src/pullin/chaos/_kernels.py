@@ -102,22 +102,27 @@ def may_stop(rot, dig_rot, spread, q0, q1, q2, q3, per, crit):
 @njit(parallel=True, cache=True)
 def birkhoff_kernel(
     x, v, amp, fate, when, th, acc, tan, out, qmax, history, stop, info, active, n_periods,
-    period0, steps, tab, model, rule, tile, center, halves, wtab, wsum, crit,
+    period0, steps, tab, model, rule, tile, center, halves, wtab, wsum, crit, settle,
 ):  # fmt: skip
     """Advance the starts ``active`` by n_periods from period0, in place (``ensemble_kernel``'s
     ``period_of_tile``, so ``scan``'s trajectories), with their WB sums acc (n, H, 4).
 
     ``classify`` passes tan (n, 5: the deviation (a, b), sum ln d_k, sum k ln d_k, sum Y(k))
     and out (n, H, 5): at the checkpoint of horizon 2 halves[jj], out[i, jj] receives dig_x,
-    dig_rot, the rotation number (modulo 1), MEGNO <Y> and the FTLE (per period).
+    dig_rot, the rotation number (modulo 1), MEGNO <Y> and the FTLE (per period). With settle =
+    (mask, digits, megno, stop_digits, stop_megno), mask > 0, a start stops at a checkpoint
+    (stop[i] = that period, its fate BOUNDED, x, v its section state) where its bits (history:
+    min(dig_x, dig_rot) > digits and MEGNO < megno, one bit per checkpoint, the latest lowest)
+    cover ``mask`` and min(dig_x, dig_rot) > stop_digits, MEGNO < stop_megno there:
+    ``classify``'s ``stop_after``. settle[0] = 0: no such stop.
     ``scan_until_regular`` passes the stop rule crit (``early.StopRule.packed``), qmax (n, H, 4: the
     largest |x| of each quarter of each checkpoint's horizon), history, stop and info: at a
     checkpoint a start stops (stop[i] = that period, fate BOUNDED, x, v its section state there)
     when min(dig_x, dig_rot) > crit.digits there and at the previous checkpoints that the bits
     of crit.persist ask for (``history`` holds each start's bits), the horizon is >= crit.first and
     ``may_stop`` agrees; info[i]: digits, rotation number, quarter spread and the four quarter
-    maxima at the stop. tan = out = None switch the first part off, crit = qmax = history =
-    stop = info = None the second (numba compiles a version without it).
+    maxima at the stop. tan = out = None switch the first part off, crit = qmax = info = None
+    the second (numba compiles a version without it); history and stop serve both.
     """
     tangent = tan is not None
     stopping = crit is not None
@@ -134,6 +139,7 @@ def birkhoff_kernel(
             j0 += 1
         mt = m if tangent else 0
         ms = m if stopping else 0
+        settle_mask = settle[0]
         xl = np.empty(m)
         vl = np.empty(m)
         ampl = np.empty(m)
@@ -147,7 +153,7 @@ def birkhoff_kernel(
         bl = np.empty(mt)
         sl = np.empty((3, mt))
         none = np.empty(0)
-        okl = np.empty(ms, dtype=np.int64)
+        okl = np.empty(m, dtype=np.int64)
         ql = np.zeros((nh, 4, ms))
         for j in range(m):
             gi = idx[j]
@@ -165,8 +171,7 @@ def birkhoff_kernel(
                 bl[j] = tan[gi, 1]
                 for o in range(3):
                     sl[o, j] = tan[gi, 2 + o]
-            if crit is not None:
-                okl[j] = history[gi]
+            okl[j] = history[gi]
         for p in range(n_periods):
             if m == 0:
                 break
@@ -216,11 +221,21 @@ def birkhoff_kernel(
                     dr = digits_of(r1 - r2)
                     rot = 0.5 * (r1 + r2)
                     if tan is not None:
+                        megno = sl[2, j] / per
                         out[gi, jj, 0] = dx
                         out[gi, jj, 1] = dr
                         out[gi, jj, 2] = rot
-                        out[gi, jj, 3] = sl[2, j] / per
+                        out[gi, jj, 3] = megno
                         out[gi, jj, 4] = sl[0, j] / per
+                        if settle_mask > 0:
+                            dig = min(dx, dr)
+                            ok = dig > settle[1] and megno < settle[2]
+                            bits = (okl[j] << 1) | (1 if ok else 0)
+                            okl[j] = bits
+                            settled = dig > settle[3] and megno < settle[4]
+                            if (bits & settle_mask) == settle_mask and settled:
+                                code[j] = STOPPED
+                                stop[gi] = per
                     if crit is None:
                         continue
                     dig = min(dx, dr)
@@ -266,8 +281,7 @@ def birkhoff_kernel(
                         bl[k] = bl[j]
                         for o in range(3):
                             sl[o, k] = sl[o, j]
-                    if crit is not None:
-                        okl[k] = okl[j]
+                    okl[k] = okl[j]
                     code[k] = 0.0
                     wl[k] = 0.0
                 k += 1
@@ -285,5 +299,4 @@ def birkhoff_kernel(
                 tan[gi, 1] = bl[j]
                 for o in range(3):
                     tan[gi, 2 + o] = sl[o, j]
-            if crit is not None:
-                history[gi] = okl[j]
+            history[gi] = okl[j]

@@ -55,6 +55,16 @@ from .birkhoff import check_horizons, ladder, weight_table_bytes, weight_tables
 DIGITS_REGULAR = 6.0
 MEGNO_REGULAR = 2.5
 MEGNO_CHAOTIC = 5.0
+# classify(stop_after=k): a start REGULAR at k successive checkpoints stops at the first of them
+# where it also has more than SETTLED_DIGITS digits and MEGNO below SETTLED_MEGNO. At the bare
+# REGULAR test (6 digits, 2.5) 1.03 % (k = 1) and 0.73 % (k = 2) of the starts of a 100 x 100
+# sub-grid of Fig. 3's 500 x 500 grid (omega = 1.3, 5000 periods) lost the label later (sticky
+# or slowly converging orbits near the thresholds: UNDECIDED at 5000 in the full run, none
+# pulled in), more than the pin of the regular fraction (0.5 %); with 7.5 digits and MEGNO
+# 2.2, 0.14 % (k = 1, 0.41 of the full run's trajectory-periods) and 0.11 % (k = 2, 0.44):
+# CALIBRATION.md section 8
+SETTLED_DIGITS = 7.5
+SETTLED_MEGNO = 2.2
 DEVIATION = (1.0, 0.3)  # the deviation vector at t = 0 (normalised)
 # rotation_lift: the largest |P(z*) - z*| of a centre taken as T-periodic (central_orbit's
 # Newton stops at 1e-11), and the largest angle step (turns) it follows (past it, a start
@@ -84,7 +94,12 @@ class ChaosResult:
     pulled in or escaped). ``fate``, ``exit_period``, ``amplitude``, ``x``, ``v`` are ``scan``'s
     over ``periods``; ``center`` is z*, the rotation's centre. FTLE per period T. ``rotation``
     and ``checkpoint_rotation`` are rotation numbers modulo 1, in [0, 1): turns per period of
-    the Poincare map about z* less its whole turns (``rotation_lift``)."""
+    the Poincare map about z* less its whole turns (``rotation_lift``).
+
+    With ``stop_after`` = k, a start REGULAR at k successive checkpoints stopped there
+    (``stop_period``: that checkpoint, -1 for the others): at every later checkpoint it keeps
+    the label REGULAR and the indicators of its stop, counts as bounded, and its ``x``, ``v``,
+    ``amplitude`` are those of the stop (``as_scan`` refuses such a result)."""
 
     params: Params
     periods: int
@@ -104,6 +119,19 @@ class ChaosResult:
     checkpoint_rotation: np.ndarray
     checkpoint_megno: np.ndarray
     checkpoint_ftle: np.ndarray
+    stop_period: np.ndarray
+    stop_after: int | None = None
+
+    @property
+    def stopped(self) -> np.ndarray:
+        """Which starts were stopped as REGULAR before the horizon (``stop_after``)."""
+        return self.stop_period > 0
+
+    @property
+    def work_periods(self) -> int:
+        """Trajectory-periods integrated: a start that left costs its exit period, a stopped
+        one its stop period, the others the horizon."""
+        return work(self.fate, self.exit_period, self.periods, self.stop_period)
 
     def index(self, horizon: int | None = None) -> int:
         """The checkpoint of ``horizon`` (default: the last)."""
@@ -180,7 +208,14 @@ class ChaosResult:
         return table
 
     def as_scan(self) -> ScanResult:
-        """The fates, exit periods, amplitudes and last states as ``scan``'s ``ScanResult``."""
+        """The fates, exit periods, amplitudes and last states as ``scan``'s ``ScanResult``
+        (a ValueError where starts were stopped: their fates at the horizon are not known)."""
+        if self.stopped.any():
+            raise ValueError(
+                f"{int(self.stopped.sum())} starts were stopped as REGULAR (stop_after = "
+                f"{self.stop_after}): their fates at {self.periods} periods were not integrated; "
+                "classify with stop_after=None for scan's result"
+            )
         return ScanResult(
             self.params,
             self.periods,
@@ -223,6 +258,7 @@ def classify(
     pull_in_x: float | None = None,
     escape_x: float | None = None,
     center=None,
+    stop_after: int | None = None,
     progress: bool | None = None,
     chunk: int | None = None,
 ) -> ChaosResult:
@@ -245,6 +281,13 @@ def classify(
         As for ``scan``.
     center : (float, float), optional
         z*, the centre of the rotation (default: ``central_orbit``'s section point).
+    stop_after : int, optional
+        Stop a start at the first checkpoint where it has been REGULAR at this many successive
+        checkpoints (>= 1) and has more than SETTLED_DIGITS digits and MEGNO below
+        SETTLED_MEGNO; it keeps that label and its indicators at the later checkpoints.
+        Default None: every start runs to the horizon or its exit. The price, a stopped start
+        that would have lost the label later, is measured (not bounded) in CALIBRATION.md
+        section 8: 0.14 % of the starts of Fig. 3's grid at stop_after = 1.
     chunk : int, optional
         Periods per kernel call (default: timed; the results do not depend on it).
 
@@ -265,6 +308,8 @@ def classify(
         front for a horizon whose weight tables and indicators would not fit in memory.
     """
     require_conservative(params, "classify")
+    if stop_after is not None:
+        stop_after = check_int("stop_after", stop_after, 1)
     starts, periods = prepare(
         params, x0, v0, periods, steps_per_period, scheme, pull_in_x, escape_x, center
     )
@@ -283,19 +328,32 @@ def classify(
     tan[:, 0], tan[:, 1] = np.array(DEVIATION) / np.hypot(*DEVIATION)
     acc = np.zeros((n, nh, 4))
     out = np.full((n, nh, 5), np.nan)
+    history = np.zeros(n, dtype=np.int64)
+    stop = np.full(n, -1, dtype=np.int64)
+    # REGULAR at k successive checkpoints: the REGULAR test (digits and MEGNO) at k + 1
+    mask = 0 if stop_after is None else (1 << (stop_after + 1)) - 1
+    settle = (mask, DIGITS_REGULAR, MEGNO_REGULAR, SETTLED_DIGITS, SETTLED_MEGNO)
     tab, model, rule = starts.packed
     N = starts.tab.steps
 
     def call(active, k, done):
         birkhoff_kernel(
             starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, acc, tan, out,
-            None, None, None, None, active, k, done, N, tab, model, rule,
-            TILE, starts.center_pair, hz // 2, wtab, wsum, None,
+            None, history, stop, None, active, k, done, N, tab, model, rule,
+            TILE, starts.center_pair, hz // 2, wtab, wsum, None, settle,
         )  # fmt: skip
 
-    drive(call, lambda: starts.fate == 0, periods, N, progress, "classify", chunk)
+    running = lambda: (starts.fate == 0) & (stop < 0)  # noqa: E731
+    boundaries = hz if mask else ()  # stopped starts leave the tiles at the next call
+    drive(call, running, periods, N, progress, "classify", chunk, boundaries=boundaries)
     fate = starts.fate
     exit_period, amp = exits_and_amplitudes(fate, starts.when, starts.amp, N)
+    stopped = np.flatnonzero(stop > 0)
+    if stopped.size:  # the indicators of the stop, at every later checkpoint
+        at = np.searchsorted(hz, stop[stopped])
+        later = np.arange(nh)[None, :] > at[:, None]
+        held = out[stopped, at][:, None, :]
+        out[stopped] = np.where(later[..., None], held, out[stopped])
     bounded = (exit_period[:, None] == -1) | (exit_period[:, None] > hz[None, :])
     lab = labels(out[..., 0], out[..., 1], out[..., 3], bounded)
     for f, c in ((Fate.PULL_IN, Chaos.PULL_IN), (Fate.ESCAPED, Chaos.ESCAPED)):
@@ -317,6 +375,8 @@ def classify(
         starts.v.reshape(shape),
         lab.reshape(grid),
         *(out[..., o].reshape(grid) for o in (0, 1, 2, 3, 4)),
+        stop.reshape(shape),
+        stop_after,
     )
 
 

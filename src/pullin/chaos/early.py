@@ -316,7 +316,7 @@ def scan_until_regular(
         birkhoff_kernel(
             starts.x, starts.v, starts.amp, starts.fate, starts.when, starts.th, acc, None,
             None, qmax, history, stop, info, active, k, done, N, tab, model, fate_rule, TILE,
-            starts.center_pair, hz // 2, wtab, wsum, crit,
+            starts.center_pair, hz // 2, wtab, wsum, crit, (0, 0.0, 0.0, 0.0, 0.0),
         )  # fmt: skip
 
     running = lambda: (starts.fate == 0) & (stop < 0)  # noqa: E731

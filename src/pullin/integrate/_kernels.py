@@ -9,9 +9,26 @@ import numpy as np
 from numba import njit, prange
 
 from ..fates import fate_code
-from ..model import force, force_and_derivative
+from ..model import force, force_and_derivative, force_derivative
 
 TILE = 128  # trajectories per tile: the lane loops' length
+
+
+@njit(cache=True, inline="never", error_model="numpy")
+def tangent_substep(al, bl, xl, m, g, e, w, V2, alpha, cubic):
+    """The tangent map of one drift (g, e) and kick (w, V2) on lanes 0..m-1: (a, b) ->
+    (a + g b, e b + w f'(x) (a + g b)), at the lanes' x after the drift (``xl``).
+
+    Out of line and with numpy's error model, so that LLVM vectorises its loop at the CPU's
+    width: numba's default (Python's) error model puts a ZeroDivisionError branch on the
+    division of f'(x), and inlined into ``period_of_tile`` the tangent loop kept the state's
+    lane loop from vectorising too (Fig. 3's grid at N = 128 on a 2-core AMD EPYC, AVX2:
+    ``classify`` 21 ns per trajectory-step inlined, 4.5x ``scan``'s 4.5). The arithmetic is the
+    same either way (the clip keeps 1 - x >= 1e-6: no division by zero)."""
+    for j in range(m):
+        aj = al[j] + g * bl[j]
+        al[j] = aj
+        bl[j] = bl[j] * e + w * force_derivative(xl[j], V2, alpha, cubic) * aj
 
 
 @njit(cache=True, inline="always")
@@ -23,16 +40,16 @@ def period_of_tile(xl, vl, amp, code, when, m, step0, tab, model, rule, al, bl):
     If al, bl are not empty, the deviation vectors (al, bl) are advanced by the tangent map of
     the same kicks and drifts (``pullin.chaos``'s MEGNO): x, v, amp, code and when come out the
     same either way. Pass ``np.empty(0)`` allocated in the calling kernel for none: its size is
-    then a constant and the compiler drops the tangent branches, so ``scan`` pays nothing.
+    then a constant and the compiler drops the tangent calls, so ``scan`` pays nothing. The
+    tangent is ``tangent_substep``, a function of its own after each substep of the state.
     """
     tangent = al.size > 0
     kick0_w, kick0_V2, kick_w, kick_V2, drift_g, drift_e, s = tab
     alpha, cubic = model
+    if tangent:  # the first half kick: no drift (g = 0, e = 1 leave al, bl as they are)
+        tangent_substep(al, bl, xl, m, 0.0, 1.0, kick0_w, kick0_V2, alpha, cubic)
     for j in range(m):
-        f, dfx = force_and_derivative(xl[j], kick0_V2, alpha, cubic)
-        vl[j] += kick0_w * f
-        if tangent:
-            bl[j] += kick0_w * dfx * al[j]
+        vl[j] += kick0_w * force(xl[j], kick0_V2, alpha, cubic)
     for i in range(kick_w.size):
         st = i % s
         g = drift_g[st]
@@ -51,13 +68,10 @@ def period_of_tile(xl, vl, amp, code, when, m, step0, tab, model, rule, al, bl):
                 hit = alive and newc != 0.0
                 code[j] = newc if hit else code[j]
                 when[j] = stepno if hit else when[j]
-            f, dfx = force_and_derivative(xj, V2, alpha, cubic)
             xl[j] = xj
-            vl[j] = vj + w * f
-            if tangent:
-                aj = al[j] + g * bl[j]
-                al[j] = aj
-                bl[j] = bl[j] * e + w * dfx * aj
+            vl[j] = vj + w * force(xj, V2, alpha, cubic)
+        if tangent:
+            tangent_substep(al, bl, xl, m, g, e, w, V2, alpha, cubic)
 
 
 @njit(parallel=True, cache=True)

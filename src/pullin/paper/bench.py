@@ -38,7 +38,6 @@ import sys
 import tempfile
 import time
 from collections import Counter
-from pathlib import Path
 
 import numba
 import numpy as np
@@ -51,6 +50,7 @@ from ..integrate.ensemble import ensemble_engine
 from ..model import Params, force
 from ..reference import dop853_fate, dop853_sections, rk4_fates
 from ..sweep import frequency_sweep
+from .machine import AVX2_TARGET, VECTOR_FLAGS, machine_facts, target_label
 
 FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 5.0, 1000.0, 0.005
 FLOOR_SWEEP = 10.0  # the sweep against DOP853 per omega-period (the issue's floor)
@@ -58,52 +58,11 @@ FLOOR_SWEEP = 10.0  # the sweep against DOP853 per omega-period (the issue's flo
 # ~1e-10 on the small T orbits near omega = 1.2; 1e-6 flags a different attractor, not noise
 SWEEP_AGREEMENT = 1e-6
 SECTION4 = Params(alpha=0.5, Vd=0.01, f=0.3, omega=1.3, c=0.0)
-VECTOR_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512vl")
-LLVM_FLAG_NAMES = {"sse4_2": "sse4.2"}  # llvmlite's names, where they differ from the kernel's
-AVX2_TARGET = {"NUMBA_CPU_NAME": "haswell", "NUMBA_CPU_FEATURES": ""}  # features: the CPU's own
 REGISTERS = {128: "xmm", 256: "ymm", 512: "zmm"}
 # an FP64 arithmetic instruction (AT&T or Intel syntax): mnemonic, packed p or scalar s, operands
 FP64_OP = re.compile(
     r"^\s*(v?(?:add|sub|mul|div|min|max|sqrt|fn?m(?:add|sub)\d*)([ps])d)\s+(.*)$", re.M
 )
-
-
-def machine_facts() -> dict:
-    """The CPU model, its logical cores, which of VECTOR_FLAGS it has (/proc/cpuinfo's flags,
-    else llvmlite's host features), the CPU that numba compiles for, and the NUMBA_CPU_NAME and
-    NUMBA_CPU_FEATURES overrides (None: not set)."""
-    import llvmlite.binding as ll
-
-    try:
-        text = Path("/proc/cpuinfo").read_text()
-    except OSError:
-        text = ""
-    fields = dict(re.findall(r"^(model name|flags)\s*:\s*(.*)$", text, re.M)[::-1])  # first
-    if "flags" in fields:
-        have, source = set(fields["flags"].split()), "/proc/cpuinfo"
-    else:
-        features = ll.get_host_cpu_features()
-        have = {f for f in VECTOR_FLAGS if features.get(LLVM_FLAG_NAMES.get(f, f), False)}
-        source = "llvmlite"
-    return {
-        "cpu": fields.get("model name") or ll.get_host_cpu_name(),
-        "logical_cores": os.cpu_count(),
-        "extensions": [f for f in VECTOR_FLAGS if f in have],
-        "extensions_from": source,
-        "target_cpu": numba.config.CPU_NAME or ll.get_host_cpu_name(),
-        "numba_cpu_name": os.environ.get("NUMBA_CPU_NAME"),
-        "numba_cpu_features": os.environ.get("NUMBA_CPU_FEATURES"),
-    }
-
-
-def target_label(facts: dict) -> str:
-    """The CPU the kernels are compiled for, and whether NUMBA_CPU_NAME chose it."""
-    if facts["numba_cpu_name"] is None:
-        return f"{facts['target_cpu']} (the host; NUMBA_CPU_NAME not set)"
-    features = facts["numba_cpu_features"]
-    return f"{facts['target_cpu']} (NUMBA_CPU_NAME set; NUMBA_CPU_FEATURES " + (
-        "not set: the host's features)" if features is None else f"= {features!r})"
-    )
 
 
 def compiled_text(dispatcher, sig, kind: str = "asm") -> str:
@@ -457,6 +416,47 @@ def early_bench(grid: int, periods: int, N: int) -> bool:
     return check.wrong_fates == 0 and check.over_tolerance == 0 and check.others_identical
 
 
+def classify_bench(grid: int, periods: int, N: int = 128) -> bool:
+    """Notebook 08's workload: ``classify`` on a grid x grid sub-grid of Fig. 3's domain over
+    ``periods`` periods, every start to the horizon (the baseline) and with ``stop_after = 1``;
+    and the cost per trajectory-step of ``classify`` (the tangent map, the WB sums, MEGNO)
+    against ``scan``'s on the same starts. The floor: every start not stopped has the
+    baseline's labels at every checkpoint, no stopped start is other than REGULAR at the stop,
+    and the stop changes fewer labels than the pin of the regular fraction allows."""
+    from ..chaos import classify
+    from .pins import TOLERANCES
+
+    p = SECTION4
+    xg, vg = np.meshgrid(np.linspace(-0.4, 0.55, grid), np.linspace(-0.4, 0.4, grid))
+    classify(p, xg[:2, :2], vg[:2, :2], 300, steps_per_period=N, stop_after=1)  # compile
+    scan(p, xg[:2, :2], vg[:2, :2], 2, steps_per_period=N)
+    t0 = time.perf_counter()
+    full = classify(p, xg, vg, periods, steps_per_period=N, progress=False)
+    t_full = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    early = classify(p, xg, vg, periods, steps_per_period=N, stop_after=1, progress=False)
+    t_early = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    plain = scan(p, xg, vg, periods, steps_per_period=N, progress=False)
+    t_scan = time.perf_counter() - t0
+    per_step = lambda t, periods_done: 1e9 * t / (periods_done * N)  # noqa: E731
+    ns_classify, ns_scan = per_step(t_full, full.work_periods), per_step(t_scan, plain.work_periods)
+    stopped = early.stopped
+    same = np.array_equal(early.checkpoint_labels[~stopped], full.checkpoint_labels[~stopped])
+    changed = int(np.sum(early.label != full.label))
+    allowed = TOLERANCES["regular_fraction"].tolerance * early.label.size
+    print(
+        f"8. labels of notebook 08 (Fig. 3's domain, {grid}^2 x {periods} periods, N = {N}): "
+        f"classify {ns_classify:.2f} ns per trajectory-step against scan's {ns_scan:.2f} "
+        f"({ns_classify / ns_scan:.2f}x: the tangent map, WB sums and MEGNO); every start to "
+        f"the horizon {t_full:.2f} s, stop_after = 1 {t_early:.2f} s (**{t_full / t_early:.2f}x**"
+        f"; {full.work_periods / early.work_periods:.2f}x fewer trajectory-periods), "
+        f"{int(stopped.sum())} of {stopped.size} stopped, {changed} labels changed at the "
+        f"horizon (the pin allows {allowed:.0f}), the others' labels identical: {same}"
+    )
+    return same and changed <= allowed and bool((early.label[stopped] == 1).all())
+
+
 def sweep_bench(
     n_omegas: int = 400,
     periods: int = 2000,
@@ -569,6 +569,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scipy-sample", type=int, default=16)
     ap.add_argument("--basin-periods", type=int, default=4000)
     ap.add_argument("--early-periods", type=int, default=5000)
+    ap.add_argument("--classify-grid", type=int, default=60)
+    ap.add_argument("--classify-periods", type=int, default=2000)
     ap.add_argument("--sweep-omegas", type=int, default=400)
     ap.add_argument("--sweep-periods", type=int, default=2000)
     ap.add_argument("--sweep-steps", type=int, default=256)
@@ -577,7 +579,7 @@ def main(argv: list[str] | None = None) -> int:
         "--skip",
         nargs="*",
         default=[],
-        choices=["scan", "basins", "atlas", "widgets", "early", "sweep", "response"],
+        choices=["scan", "basins", "atlas", "widgets", "early", "classify", "sweep", "response"],
     )
     ap.add_argument(
         "--emulate-avx2",
@@ -599,6 +601,8 @@ def main(argv: list[str] | None = None) -> int:
         ok &= basin_bench(args.grid, args.basin_periods, args.steps)
     if "early" not in args.skip:
         ok &= early_bench(args.grid, args.early_periods, args.steps)
+    if "classify" not in args.skip:
+        ok &= classify_bench(args.classify_grid, args.classify_periods)
     if "atlas" not in args.skip:
         ok &= atlas_bench()
     if "widgets" not in args.skip:

@@ -76,10 +76,12 @@ def figure_dir(profile: str, root: Path | None = None) -> Path:
 
 
 @contextmanager
-def figures_lock(profile: str, root: Path | None = None) -> Iterator[Path]:
-    """Hold ``build/.figures-<profile>.lock`` of the checkout (fcntl.flock, released when the
-    process ends however it ends), printing ``WAITING`` once when another run holds it."""
-    path = find_root(root) / "build" / f".figures-{profile}.lock"
+def figures_lock(profile: str, name: str, root: Path | None = None) -> Iterator[Path]:
+    """Hold ``build/.figures-<profile>-<name>.lock`` of the checkout (fcntl.flock, released
+    when the process ends however it ends), printing ``WAITING`` once when another run holds
+    it: two runs of one notebook take turns (they share its staging folder and outputs), runs
+    of different notebooks do not wait (``make figures`` runs two at once)."""
+    path = find_root(root) / "build" / f".figures-{profile}-{name}.lock"
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a") as lock:
         try:
@@ -144,7 +146,7 @@ def execute(
     partial = executed / f".{name}.running.ipynb"
     # the kernel caches in the checkout's build/cache unless $PULLIN_CACHE_DIR says otherwise
     cache = os.environ.get("PULLIN_CACHE_DIR") or str(root / "build" / "cache")
-    with figures_lock(profile, root), _environment(PULLIN_CACHE_DIR=cache):
+    with figures_lock(profile, name, root), _environment(PULLIN_CACHE_DIR=cache):
         try:
             with (
                 _as_ipynb(notebook, executed / f".{name}.input.ipynb") as source,
@@ -163,9 +165,23 @@ def execute(
             if partial.exists():
                 os.replace(partial, executed / f"{name}.failed.ipynb")
             raise
+        _record_machine(partial)
         os.replace(partial, target)
         (executed / f"{name}.failed.ipynb").unlink(missing_ok=True)
     return target
+
+
+def _record_machine(path: Path) -> None:
+    """Write the machine the notebook ran on (``machine.machine_facts``) into its metadata
+    (``pullin.machine``): the report names it beside the run's duration."""
+    import nbformat
+
+    from .machine import machine_facts, machine_line
+
+    nb = nbformat.read(path, as_version=4)
+    facts = machine_facts()
+    nb.metadata["pullin"] = {"machine": machine_line(facts), "extensions": facts["extensions"]}
+    nbformat.write(nb, path)
 
 
 @contextmanager

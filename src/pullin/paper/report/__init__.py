@@ -103,6 +103,7 @@ def render_notebook(nb, section: Section, sections: list[Section], profile: str,
     meta = nb.metadata.get("papermill", {})
     params = meta.get("parameters", {})
     duration = meta.get("duration")
+    machine = nb.metadata.get("pullin", {}).get("machine")
     run = (
         '<header class="run">'
         f"<code>{html.escape(section.notebook)}</code>, profile <code>{html.escape(profile)}</code>"
@@ -113,6 +114,7 @@ def render_notebook(nb, section: Section, sections: list[Section], profile: str,
         )
         + f"; run finished {html.escape(run_date(section.end_time))}"
         + (f" after {float(duration):.0f} s" if duration is not None else "")
+        + (f" on {html.escape(machine)}" if machine else "")
         + f"; commit <code>{html.escape(revision)}</code>.<br>"
         f"Finding{_of_paper(profile)}: {markdown_inline(sentence(section.finding))}</header>"
     )
