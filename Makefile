@@ -24,7 +24,8 @@ ifeq ($(filter $(PROFILE),$(PROFILES)),)
 $(error PROFILE=$(PROFILE) is unknown: the profiles are the folders of params/: $(PROFILES))
 endif
 NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
-EXECUTED := $(NOTEBOOKS:%=build/executed/$(PROFILE)/%.ipynb)
+# the longest notebook first, so that `make figures`' two jobs end together
+EXECUTED := $(patsubst %,build/executed/$(PROFILE)/%.ipynb,$(filter 08_%,$(NOTEBOOKS)) $(filter-out 08_%,$(NOTEBOOKS)))
 # content stamps, rewritten (while make reads this file) only when what a notebook depends on
 # changed: its source, its params file, the package modules it imports, the lock
 $(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE) --root "$(CURDIR)")
@@ -68,12 +69,15 @@ ghostscript: ## install Debian's ghostscript (PDF comparison in reproduce and th
 	  $$sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq ghostscript >/dev/null; }
 	@echo "ghostscript $$(gs --version)"
 
-# two notebooks at once (FIGURE_JOBS): most of 01, 02, 06 and 09 is serial Python (Newton,
-# SciPy), which the second core would otherwise leave idle; notebook 09 waits for 07, whose
-# atlas tiles it reads from the cache
+# FIGURE_JOBS notebooks at once, each with its share of the cores as numba threads: much of
+# 01, 02, 06 and 09 is serial Python (Newton, SciPy) that leaves a core idle, and two notebooks
+# with all cores each oversubscribe them (measured on 2 cores: 01-05 took longer than one at a
+# time). The longest (08) starts first; 09 waits for 07, whose atlas tiles it reads.
 FIGURE_JOBS ?= 2
+FIGURE_THREADS := $(shell n=$$(nproc 2>/dev/null || echo 1); t=$$(( n / $(FIGURE_JOBS) )); echo $$(( t > 0 ? t : 1 )))
 figures: | $(STAMP) ## run every notebook: figures/ (PROFILE=paper), figures/quick/ (quick), build/figures/<profile>/ (others)
-	@$(MAKE) --no-print-directory --jobs=$(FIGURE_JOBS) --output-sync=line executed PROFILE=$(PROFILE)
+	@NUMBA_NUM_THREADS=$(FIGURE_THREADS) $(MAKE) --no-print-directory --jobs=$(FIGURE_JOBS) \
+	  --output-sync=line executed PROFILE=$(PROFILE)
 	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"
 
 .PHONY: executed
