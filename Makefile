@@ -24,8 +24,11 @@ ifeq ($(filter $(PROFILE),$(PROFILES)),)
 $(error PROFILE=$(PROFILE) is unknown: the profiles are the folders of params/: $(PROFILES))
 endif
 NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
-# the longest notebook first, so that `make figures`' two jobs end together
-EXECUTED := $(patsubst %,build/executed/$(PROFILE)/%.ipynb,$(filter 08_%,$(NOTEBOOKS)) $(filter-out 08_%,$(NOTEBOOKS)))
+# the longest notebooks first (paper profile, measured), so that `make figures`' jobs end
+# together; 07 early, because 09 reads its atlas tiles and waits for it
+FIRST := 08 07 09 04 05
+ORDERED := $(foreach n,$(FIRST),$(filter $(n)_%,$(NOTEBOOKS))) $(filter-out $(FIRST:%=%_%),$(NOTEBOOKS))
+EXECUTED := $(ORDERED:%=build/executed/$(PROFILE)/%.ipynb)
 # content stamps, rewritten (while make reads this file) only when what a notebook depends on
 # changed: its source, its params file, the package modules it imports, the lock
 $(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE) --root "$(CURDIR)")
@@ -72,7 +75,7 @@ ghostscript: ## install Debian's ghostscript (PDF comparison in reproduce and th
 # FIGURE_JOBS notebooks at once, each with its share of the cores as numba threads: much of
 # 01, 02, 06 and 09 is serial Python (Newton, SciPy) that leaves a core idle, and two notebooks
 # with all cores each oversubscribe them (measured on 2 cores: 01-05 took longer than one at a
-# time). The longest (08) starts first; 09 waits for 07, whose atlas tiles it reads.
+# time). The order of EXECUTED above puts the longest first.
 FIGURE_JOBS ?= 2
 FIGURE_THREADS := $(shell n=$$(nproc 2>/dev/null || echo 1); t=$$(( n / $(FIGURE_JOBS) )); echo $$(( t > 0 ? t : 1 )))
 figures: | $(STAMP) ## run every notebook: figures/ (PROFILE=paper), figures/quick/ (quick), build/figures/<profile>/ (others)
