@@ -220,6 +220,7 @@ def birkhoff_kernel(
                     r2 = accl[jj, 3, j] / wj
                     dr = digits_of(r1 - r2)
                     rot = 0.5 * (r1 + r2)
+                    dig = min(dx, dr)
                     if tan is not None:
                         megno = sl[2, j] / per
                         out[gi, jj, 0] = dx
@@ -228,7 +229,6 @@ def birkhoff_kernel(
                         out[gi, jj, 3] = megno
                         out[gi, jj, 4] = sl[0, j] / per
                         if settle_mask > 0:
-                            dig = min(dx, dr)
                             ok = dig > settle[1] and megno < settle[2]
                             bits = (okl[j] << 1) | (1 if ok else 0)
                             okl[j] = bits
@@ -238,7 +238,6 @@ def birkhoff_kernel(
                                 stop[gi] = per
                     if crit is None:
                         continue
-                    dig = min(dx, dr)
                     bits = (okl[j] << 1) | (1 if dig > crit.digits else 0)
                     okl[j] = bits
                     mask = crit.persist

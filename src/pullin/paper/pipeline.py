@@ -172,15 +172,14 @@ def execute(
 
 
 def _record_machine(path: Path) -> None:
-    """Write the machine the notebook ran on (``machine.machine_facts``) into its metadata
+    """Write the machine the notebook ran on (``machine.machine_line``) into its metadata
     (``pullin.machine``): the report names it beside the run's duration."""
     import nbformat
 
-    from .machine import machine_facts, machine_line
+    from .machine import machine_line
 
     nb = nbformat.read(path, as_version=4)
-    facts = machine_facts()
-    nb.metadata["pullin"] = {"machine": machine_line(facts), "extensions": facts["extensions"]}
+    nb.metadata["pullin"] = {"machine": machine_line()}
     nbformat.write(nb, path)
 
 
