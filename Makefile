@@ -25,10 +25,18 @@ $(error PROFILE=$(PROFILE) is unknown: the profiles are the folders of params/: 
 endif
 NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
 # the longest notebooks first (paper profile, measured), so that `make figures`' jobs end
-# together; 07 early, because 09 reads its atlas tiles and waits for it
-FIRST := 08 07 09 04 05
+# together; 07 early, because 09 reads its atlas tiles and waits for it (the chain below)
+FIRST := 08 07 09 04 05 06 02 01
 ORDERED := $(foreach n,$(FIRST),$(filter $(n)_%,$(NOTEBOOKS))) $(filter-out $(FIRST:%=%_%),$(NOTEBOOKS))
 EXECUTED := $(ORDERED:%=build/executed/$(PROFILE)/%.ipynb)
+# `make figures` runs 07 and 09 as one job, 09 the moment 07 ends: a parallel make passes
+# over a target whose prerequisite is still running and comes back to it only at the end of
+# the list (measured: 09 then ran last and alone)
+CHAIN := $(filter build/executed/$(PROFILE)/07_% build/executed/$(PROFILE)/09_%,$(EXECUTED))
+SCHEDULED := $(filter-out $(CHAIN),$(subst $(firstword $(CHAIN)),chain,$(EXECUTED)))
+ifdef SERIAL
+.NOTPARALLEL:
+endif
 # content stamps, rewritten (while make reads this file) only when what a notebook depends on
 # changed: its source, its params file, the package modules it imports, the lock
 $(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE) --root "$(CURDIR)")
@@ -83,8 +91,11 @@ figures: | $(STAMP) ## run every notebook: figures/ (PROFILE=paper), figures/qui
 	  --output-sync=line executed PROFILE=$(PROFILE)
 	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"
 
-.PHONY: executed
-executed: $(EXECUTED)
+.PHONY: executed chain
+executed: $(SCHEDULED)
+
+chain:
+	@$(MAKE) --no-print-directory $(CHAIN) PROFILE=$(PROFILE) SERIAL=1
 
 build/executed/$(PROFILE)/09_frequency_response.ipynb: | build/executed/$(PROFILE)/07_integrity.ipynb
 

@@ -1,3 +1,5 @@
+import itertools
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -5,7 +7,10 @@ from scipy.integrate import solve_ivp
 
 from pullin import Params
 from pullin.bounds import theorem_2_1
+from pullin.fates import fate_rule
 from pullin.integrate import map_jacobian, trajectory
+from pullin.integrate.flow import segment_flow, segment_flows, stack_segments
+from pullin.integrate.schemes import tables
 from pullin.orbits import (
     OrbitKind,
     OrbitNotFound,
@@ -93,6 +98,42 @@ def test_newton_failure_is_an_error_not_a_wrong_orbit(paper):
 def _kind(matrix, det=None):
     matrix = np.asarray(matrix, dtype=float)
     return classify(float(np.trace(matrix)), np.linalg.det(matrix) if det is None else det)
+
+
+@pytest.mark.parametrize("steps, q", [(128, 32), (100, 7)])
+def test_segment_flows_are_segment_flow_to_the_last_bit(paper, steps, q):
+    """One kernel call for every shooting segment (unequal pieces when q does not divide N)
+    gives each segment's image and Jacobian exactly as a call per segment does, from given
+    start states and chained from Z[0]; chained over a whole period it is P and DP."""
+    tab, rule = tables(paper, steps), fate_rule(paper)
+    cuts = [round(i * steps / q) for i in range(q + 1)]
+    pieces = [tab.segment(a, b) for a, b in itertools.pairwise(cuts)]
+    stacked = stack_segments(pieces)
+    Z = np.random.default_rng(3).uniform(-0.2, 0.2, (2 * q, 2))
+    images, jacs, failed = segment_flows(paper, stacked, Z, rule)
+    assert failed == -1
+    for j, z in enumerate(Z):
+        image, jac = segment_flow(paper, pieces[j % q], z[0], z[1], rule)
+        assert np.array_equal(images[j], image) and np.array_equal(jacs[j], jac)
+    images, jacs, failed = segment_flows(paper, stacked, Z, rule, chained=True)
+    z = Z[0]
+    for j in range(2 * q):
+        z, jac = segment_flow(paper, pieces[j % q], z[0], z[1], rule)
+        assert np.array_equal(images[j], z) and np.array_equal(jacs[j], jac)
+    whole = map_jacobian(paper, *Z[0], 1, steps_per_period=steps)
+    monodromy = np.linalg.multi_dot(jacs[q - 1 :: -1])
+    assert_allclose(images[q - 1], whole.image, rtol=0, atol=1e-13)
+    assert_allclose(monodromy, whole.jacobian, rtol=1e-12, atol=1e-13)
+
+
+def test_segment_flows_report_the_first_segment_that_pulls_in(paper):
+    tab, rule = tables(paper, 128), fate_rule(paper)
+    stacked = stack_segments([tab.segment(0, 64), tab.segment(64, 128)])
+    Z = np.array([[0.0, 0.0], [0.5, 0.4], [0.5, 0.4], [0.0, 0.0]])
+    *_, failed = segment_flows(paper, stacked, Z, rule)
+    assert failed == 1
+    with pytest.raises(ValueError, match="PULL_IN"):
+        segment_flow(paper, tab.segment(64, 128), 0.5, 0.4, rule)
 
 
 def test_classification_of_model_matrices():

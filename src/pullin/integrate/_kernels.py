@@ -172,3 +172,34 @@ def tangent_kernel(x, v, n_periods, tab, model, rule, path):
             j10 += w * dfx * j00
             j11 += w * dfx * j01
     return x, v, np.array([[j00, j01], [j10, j11]]), 0
+
+
+@njit(cache=True)
+def segments_kernel(
+    Z, chained, kick0_w, start_V2, kick_w, kick_V2, lengths, drift_g, drift_e, s, model, rule
+):
+    """The flow maps and Jacobians of m = Z.shape[0] shooting segments in one call: segment j
+    is piece r = j % q of the period (q = lengths.size; row r of the stacked tables, its first
+    lengths[r] kicks, starting with the kick of V^2 = start_V2[r]), each by ``tangent_kernel``
+    (the same arithmetic as one call per piece). From Z[j], or with ``chained`` from segment
+    j - 1's image (only Z[0] is read). Returns (images (m, 2), Jacobians (m, 2, 2), the first
+    segment whose trajectory pulled in or escaped, or -1); rows after that one are unset."""
+    m = Z.shape[0]
+    q = lengths.size
+    images = np.empty((m, 2))
+    jacobians = np.empty((m, 2, 2))
+    no_path = np.empty((0, 2))
+    x, v = Z[0, 0], Z[0, 1]
+    for j in range(m):
+        if not chained:
+            x, v = Z[j, 0], Z[j, 1]
+        r = j % q
+        n = lengths[r]
+        tab = (kick0_w, start_V2[r], kick_w[r, :n], kick_V2[r, :n], drift_g, drift_e, s)
+        x, v, jac, code = tangent_kernel(x, v, 1, tab, model, rule, no_path)
+        images[j, 0] = x
+        images[j, 1] = v
+        jacobians[j] = jac
+        if code != 0:
+            return images, jacobians, j
+    return images, jacobians, -1

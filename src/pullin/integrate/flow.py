@@ -1,15 +1,17 @@
 """One trajectory at a time: P^n with its Jacobian DP^n (``map_jacobian``), the flow map of a
-piece of a period (multiple shooting), and the states at every step (``trajectory``)."""
+piece of a period and those of all the segments of a shooting orbit in one call (multiple
+shooting), and the states at every step (``trajectory``)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..fates import Fate, FateRule, fate_rule
 from ..model import Params
-from ._kernels import tangent_kernel
+from ._kernels import segments_kernel, tangent_kernel
 from .ensemble import initial_conditions
 from .schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, Tables, check_int, tables
 
@@ -102,6 +104,34 @@ def segment_flow(params: Params, tab: Tables, x: float, v: float, rule: FateRule
     if code != 0:
         raise ValueError(f"the flow from ({x}, {v}) {Fate(code).name} within the segment")
     return np.array([xn, vn]), jac
+
+
+def stack_segments(pieces: Sequence[Tables]) -> tuple:
+    """The q pieces of one period (``Tables.segment``, in order) as the stacked tables that
+    ``segment_flows`` takes: their start kicks' V^2, their kick tables as rows of (q, L) arrays
+    (zero-padded to the longest piece) and each piece's length."""
+    first = pieces[0]
+    lengths = np.array([piece.kick_w.size for piece in pieces], dtype=np.int64)
+    kick_w = np.zeros((len(pieces), int(lengths.max())))
+    kick_V2 = np.zeros_like(kick_w)
+    for r, piece in enumerate(pieces):
+        kick_w[r, : lengths[r]] = piece.kick_w
+        kick_V2[r, : lengths[r]] = piece.kick_V2
+    start_V2 = np.array([piece.kick0_V2 for piece in pieces])
+    return (first.kick0_w, start_V2, kick_w, kick_V2, lengths, first.drift_g, first.drift_e,
+            first.stages)  # fmt: skip
+
+
+def segment_flows(
+    params: Params, stacked: tuple, Z: np.ndarray, rule: FateRule, *, chained: bool = False
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """The flow maps and Jacobians of the m = len(Z) segments of a shooting orbit, segment j
+    being piece j % q of ``stacked`` (``stack_segments``), from Z[j] (or, ``chained``, from
+    segment j - 1's image: Z[0] carried forward), in one kernel call: (images (m, 2),
+    Jacobians (m, 2, 2), the first segment that pulled in or escaped, -1 if none). Each
+    segment's numbers are ``segment_flow``'s to the last bit."""
+    start = np.ascontiguousarray(Z, dtype=float)
+    return segments_kernel(start, chained, *stacked, _model(params), rule.packed())
 
 
 def segment_path(params: Params, tab: Tables, x: float, v: float, rule: FateRule) -> np.ndarray:

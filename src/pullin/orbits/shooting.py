@@ -1,7 +1,7 @@
 """Periodic orbits by multiple shooting: an nT-periodic solution of eq. (4.1) is a fixed point
 of P^n, found by damped Newton on the orbit cut into short segments of the same splitting
-(``integrate.flow.segment_flow``); its Floquet multipliers come from tr DP^n and the exact
-det DP^n = exp(-c n T)."""
+(``integrate.flow.segment_flows``: all the segments in one kernel call); its Floquet
+multipliers come from tr DP^n and the exact det DP^n = exp(-c n T)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import OrbitNotFound
 from ..fates import fate_rule
-from ..integrate.flow import Trajectory, segment_flow, segment_path
+from ..integrate.flow import Trajectory, segment_flows, segment_path, stack_segments
 from ..integrate.schemes import DEFAULT_SCHEME, DEFAULT_STEPS_PER_PERIOD, check_int, tables
 from ..model import Params, real_roots
 from .floquet import OrbitKind, classify, multipliers, rotation_number
@@ -165,50 +165,40 @@ def find_orbit(
             f"segments_per_period = {q} is out of range: at most steps_per_period = "
             f"{steps_per_period}"
         )
-    pieces = _segments(params, steps_per_period, scheme, q)
+    stacked = stack_segments(_segments(params, steps_per_period, scheme, q))
     rule = fate_rule(params)
     m = n * q
 
-    def flow(j, z):
-        return segment_flow(params, pieces[j % q], z[0], z[1], rule)
+    def shoot(Z, chained=False):
+        """(start states, residuals Phi_j(z_j) - z_{j+1 mod m}, Jacobians) of Z, or None where
+        a segment pulls in or escapes; ``chained``: Z[0] carried forward as the start states
+        (the residual is then all in the last segment)."""
+        images, jacs, failed = segment_flows(params, stacked, Z, rule, chained=chained)
+        if failed >= 0:
+            return None
+        if chained:
+            Z = np.concatenate([Z[:1], images[:-1]])
+        return Z, images - np.roll(Z, -1, axis=0), jacs
 
-    def carried(z):
-        """Start states: the guess carried forward (None where it dies on the way)."""
-        Z = np.empty((m, 2))
-        Z[0] = z
-        for j in range(1, m):
-            try:
-                Z[j], _ = flow(j - 1, Z[j - 1])
-            except ValueError:
-                return None
-        return Z
-
-    def residual(Z):
-        images, jacs = zip(*(flow(j, Z[j]) for j in range(m)), strict=True)
-        return np.array(images) - np.roll(Z, -1, axis=0), jacs
+    j, k = np.arange(m), (np.arange(m) + 1) % m
 
     def system(jacs):
-        A = np.zeros((2 * m, 2 * m))
-        for j, jac in enumerate(jacs):
-            A[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = jac
-            k = (j + 1) % m
-            A[2 * j : 2 * j + 2, 2 * k : 2 * k + 2] -= np.eye(2)
-        return A
+        """The block-cyclic Newton matrix: J_j on the diagonal, -I at block (j, j + 1 mod m)."""
+        A = np.zeros((m, 2, m, 2))
+        A[j, :, j, :] = jacs
+        A[j, 0, k, 0] -= 1.0
+        A[j, 1, k, 1] -= 1.0
+        return A.reshape(2 * m, 2 * m)
 
-    # near an equilibrium of the averaged field (a T orbit near the hilltop) the constant
-    # guess works where the carried one pulls in
-    R = None
-    for Z in (carried(z0), np.tile(z0, (m, 1))):
-        try:
-            R, jacs = residual(Z) if Z is not None else (None, None)
-        except ValueError:
-            continue
-        if R is not None:
-            break
-    if R is None:
+    # the guess carried forward; near an equilibrium of the averaged field (a T orbit near
+    # the hilltop) the constant guess works where the carried one pulls in
+    guess = np.tile(z0, (m, 1))
+    shot = shoot(guess, chained=True) or shoot(guess)
+    if shot is None:
         raise OrbitNotFound(
             f"no {n}T orbit near {point_text(z0)}: the trajectory pulls in or escapes"
         )
+    Z, R, jacs = shot
     norm = float(np.linalg.norm(R))
     iterations = 0
     while norm > tol * (1.0 + float(np.abs(Z).max())):
@@ -227,12 +217,8 @@ def find_orbit(
             ) from None
         scale = 1.0
         for _ in range(30):
-            trial = Z + scale * step
-            try:
-                R_trial, jacs_trial = residual(trial)
-            except ValueError:
-                R_trial = None
-            if R_trial is not None and np.linalg.norm(R_trial) < norm:
+            shot = shoot(Z + scale * step)
+            if shot is not None and np.linalg.norm(shot[1]) < norm:
                 break
             scale *= 0.5
         else:
@@ -240,7 +226,8 @@ def find_orbit(
                 f"Newton for a {n}T orbit stalled at {point_text(Z[0])} (residual {norm:.3g}) "
                 f"after {iterations} iterations from guess {point_text(z0)}"
             )
-        Z, R, jacs, norm = trial, R_trial, jacs_trial, float(np.linalg.norm(R_trial))
+        Z, R, jacs = shot
+        norm = float(np.linalg.norm(R))
 
     points = Z[::q].copy()
     scale = 1.0 + float(np.abs(points).max())
