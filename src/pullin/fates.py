@@ -144,7 +144,8 @@ def _sturm_count(coeffs: list[Fraction], lo: float, hi: float) -> int:
     return changes(lo) - changes(hi)
 
 
-def _equilibria(alpha: float, cubic: float, V2: float, side: int) -> np.ndarray | None:
+@functools.lru_cache(maxsize=4096)
+def _equilibria(alpha: float, cubic: float, V2: float, side: int) -> tuple[float, ...] | None:
     """The roots of h(x)(1 - x)^2 = V2 in (0, 1) (side = 1; V2 > 0) or in (-inf, 0) (side =
     -1), sorted, or None where two roots (or a complex pair) lie closer than
     ``ROOT_SEPARATION`` max(1, |x|).
@@ -157,7 +158,11 @@ def _equilibria(alpha: float, cubic: float, V2: float, side: int) -> np.ndarray 
     roots, well conditioned up to the plate) polish each. Each is then proved in rational
     arithmetic: P changes sign across [r - d, r + d] (d = ROOT_SEPARATION/4 max(1, |r|); the
     brackets are disjoint), and Sturm's theorem counts as many distinct roots on the side as
-    there are brackets, so each bracket holds one root and there are no others."""
+    there are brackets, so each bracket holds one root and there are no others.
+
+    Cached: the roots depend on these four numbers only, not on omega or c, and the rational
+    arithmetic costs about 2 ms a call (a continuation in omega asked for the same roots at
+    every point)."""
     a, k = Fraction(side * alpha), Fraction(cubic)
     coeffs = [k, -2 * k - a, k + 2 * a + 1, -a - 2, Fraction(1), -Fraction(V2)]
     while coeffs[0] == 0:
@@ -191,7 +196,7 @@ def _equilibria(alpha: float, cubic: float, V2: float, side: int) -> np.ndarray 
         roots.append(float(x))
     if _sturm_count(coeffs, lo, hi) != len(roots):
         return None
-    return np.array(roots)
+    return tuple(roots)
 
 
 @functools.lru_cache(maxsize=1024)
@@ -202,12 +207,12 @@ def _automatic_rule(params: Params) -> FateRule:
     # g -> +inf as x -> -inf iff the leading term of h is positive there: alpha x^2 (cubic = 0)
     if (cubic == 0 and alpha > 0) or cubic < 0:
         roots = _equilibria(alpha, cubic, vM2, -1)
-        if roots is not None and roots.size:
-            r = float(roots[0])  # the margin clears the bracket that proves r
+        if roots:
+            r = roots[0]  # the margin clears the bracket that proves r
             escape_x = r - max(1e-3 * abs(r), ROOT_SEPARATION / 2 * max(1.0, abs(r)))
     if vm2 > 0:
         roots = _equilibria(alpha, cubic, vm2, 1)
-        x_u = float(roots[-1]) if roots is not None and roots.size else 0.0
+        x_u = roots[-1] if roots else 0.0
         # any threshold above x_u is a trap; 1 % of the gap keeps it below the plate, and above
         # the bracket that proves x_u
         if roots is not None and 0.01 * (1.0 - x_u) > ROOT_SEPARATION / 4:

@@ -70,7 +70,7 @@ class PeriodicOrbit:
         integrated from its own shooting state: accurate even where one shot from points[0]
         would be ruined by the orbit's instability."""
         q = self.shooting_states.shape[0] // self.period
-        pieces = _segments(self.params, self.steps_per_period, self.scheme, q)
+        pieces = shooting_pieces(self.params, self.steps_per_period, self.scheme, q)
         rule = fate_rule(self.params)
         rows = [self.shooting_states[:1]]
         for j, z in enumerate(self.shooting_states):
@@ -82,7 +82,9 @@ class PeriodicOrbit:
         return Trajectory(t, xv[:, 0].copy(), xv[:, 1].copy(), Fate.BOUNDED)
 
 
-def _segments(params: Params, steps_per_period: int, scheme: str, q: int) -> list:
+def shooting_pieces(params: Params, steps_per_period: int, scheme: str, q: int) -> list:
+    """The q pieces of one period that multiple shooting cuts it into (``Tables.segment``:
+    steps round(i N / q) .. round((i + 1) N / q) - 1), in order."""
     tab = tables(params, steps_per_period, scheme)
     cuts = [round(i * tab.steps / q) for i in range(q + 1)]
     return [tab.segment(a, b) for a, b in itertools.pairwise(cuts)]
@@ -165,7 +167,7 @@ def find_orbit(
             f"segments_per_period = {q} is out of range: at most steps_per_period = "
             f"{steps_per_period}"
         )
-    stacked = stack_segments(_segments(params, steps_per_period, scheme, q))
+    stacked = stack_segments(shooting_pieces(params, steps_per_period, scheme, q))
     rule = fate_rule(params)
     m = n * q
 

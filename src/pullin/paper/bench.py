@@ -22,6 +22,11 @@ against a baseline measured in the same run (these machines are shared and noisy
    omegas of the up sweep from the engine's state before them, rtol 1e-10), per omega-period
    (floor 10x), with the largest difference of the subset's final states.
 
+9. Multiple shooting's residual (the orbit searches of notebooks 01, 05, 06 and 09): one
+   ``segment_flows`` call for every segment against a ``segment_flow`` call per segment (the
+   release before), at bit-identical images and Jacobians; and ``find_orbits`` from Theorem
+   2.1's guesses (notebook 01's search) for a few voltages, timed.
+
 ``--emulate-avx2`` reruns it with ``NUMBA_CPU_NAME=haswell NUMBA_CPU_FEATURES=''`` (an AVX2
 target on a host with AVX-512). NUMBA_CPU_NAME alone is not enough: numba then still passes
 the host's feature list to LLVM, AVX-512 included.
@@ -54,6 +59,19 @@ from .machine import AVX2_TARGET, VECTOR_FLAGS, machine_facts, target_label
 
 FLOOR_RK4, FLOOR_SCIPY, FLOOR_FRACTION = 5.0, 1000.0, 0.005
 FLOOR_SWEEP = 10.0  # the sweep against DOP853 per omega-period (the issue's floor)
+# the sections --skip can leave out
+SECTIONS = (
+    "scan",
+    "basins",
+    "atlas",
+    "widgets",
+    "early",
+    "classify",
+    "sweep",
+    "response",
+    "shooting",
+)
+FLOOR_SHOOTING = 3.0  # one kernel call for every shooting segment against a call per segment
 # the subset's final states, engine (N = 256) against DOP853 (rtol 1e-10): both errors are
 # ~1e-10 on the small T orbits near omega = 1.2; 1e-6 flags a different attractor, not noise
 SWEEP_AGREEMENT = 1e-6
@@ -560,6 +578,48 @@ def response_bench(N: int = 256, max_step: float = 0.0068, sample: int = 4) -> b
     return points >= 250 and t_engine < 60.0
 
 
+def shooting_bench(repeats: int = 300, voltages: int = 6) -> bool:
+    """Multiple shooting's residual on the central T orbit of section 4 (32 segments, N =
+    128): ``segment_flows`` once against ``segment_flow`` per segment, per residual (must be
+    bit-identical); and ``find_orbits`` from the averaged equilibria and 20 guesses on v = 0
+    (``check_theorem_2_1``'s search) at ``voltages`` lambdas of the graphene spring."""
+    from ..integrate.flow import segment_flow, segment_flows, stack_segments
+    from ..orbits.shooting import equilibrium_guesses, find_orbit, find_orbits, shooting_pieces
+
+    p, rule = SECTION4, fate_rule(SECTION4)
+    orbit = find_orbit(p, 1, (0.0, 0.0))  # compiles (or loads) both kernels
+    Z = orbit.shooting_states
+    pieces = shooting_pieces(p, orbit.steps_per_period, orbit.scheme, Z.shape[0])
+    stacked = stack_segments(pieces)
+    loop = [segment_flow(p, piece, *z, rule) for piece, z in zip(pieces, Z, strict=True)]
+    images, jacs, failed = segment_flows(p, stacked, Z, rule)
+    same = failed == -1 and all(
+        np.array_equal(images[j], im) and np.array_equal(jacs[j], jac)
+        for j, (im, jac) in enumerate(loop)
+    )
+    start = time.perf_counter()
+    for _ in range(repeats):
+        segment_flows(p, stacked, Z, rule)
+    t_batch = (time.perf_counter() - start) / repeats
+    start = time.perf_counter()
+    for _ in range(repeats):
+        [segment_flow(p, piece, *z, rule) for piece, z in zip(pieces, Z, strict=True)]
+    t_loop = (time.perf_counter() - start) / repeats
+    line = np.column_stack([np.linspace(-0.5, 0.98, 20), np.zeros(20)])
+    start, found = time.perf_counter(), 0
+    for lam in np.linspace(0.1, 0.8, voltages):
+        q = Params.from_lambda_delta(0.5, float(lam), 0.3, 1.3)
+        found += len(find_orbits(q, 1, np.vstack([equilibrium_guesses(q), line])))
+    t_search = (time.perf_counter() - start) / voltages
+    print(
+        f"9. multiple shooting ({Z.shape[0]} segments of N = {orbit.steps_per_period}): one "
+        f"call for every segment {t_batch * 1e6:.0f} us, a call per segment {t_loop * 1e6:.0f} "
+        f"us (**{t_loop / t_batch:.1f}x**), bit-identical: {same}; Theorem 2.1's orbit search "
+        f"{t_search:.2f} s per voltage ({found} T orbits at {voltages} voltages)"
+    )
+    return same and t_loop / t_batch >= FLOOR_SHOOTING
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--grid", type=int, default=100)
@@ -579,7 +639,7 @@ def main(argv: list[str] | None = None) -> int:
         "--skip",
         nargs="*",
         default=[],
-        choices=["scan", "basins", "atlas", "widgets", "early", "classify", "sweep", "response"],
+        choices=SECTIONS,
     )
     ap.add_argument(
         "--emulate-avx2",
@@ -613,6 +673,8 @@ def main(argv: list[str] | None = None) -> int:
         )
     if "response" not in args.skip:
         ok &= response_bench()
+    if "shooting" not in args.skip:
+        ok &= shooting_bench()
     print("bench floors met" if ok else "BENCH FLOORS NOT MET")
     return 0 if ok else 1
 
