@@ -38,8 +38,11 @@ ifdef SERIAL
 .NOTPARALLEL:
 endif
 # content stamps, rewritten (while make reads this file) only when what a notebook depends on
-# changed: its source, its params file, the package modules it imports, the lock
+# changed: its source, its params file, the package modules it imports, the lock; the
+# sub-makes of `make figures` (STAMPED=1) use the stamps that their parent just wrote
+ifndef STAMPED
 $(shell python3 src/pullin/paper/stamps.py --profile $(PROFILE) --root "$(CURDIR)")
+endif
 
 .PHONY: help env browser ghostscript test figures report reproduce profile sync lab bench lint lock clean
 
@@ -88,7 +91,7 @@ FIGURE_JOBS ?= 2
 FIGURE_THREADS := $(shell n=$$(nproc 2>/dev/null || echo 1); t=$$(( n / $(FIGURE_JOBS) )); echo $$(( t > 0 ? t : 1 )))
 figures: | $(STAMP) ## run every notebook: figures/ (PROFILE=paper), figures/quick/ (quick), build/figures/<profile>/ (others)
 	@NUMBA_NUM_THREADS=$(FIGURE_THREADS) $(MAKE) --no-print-directory --jobs=$(FIGURE_JOBS) \
-	  --output-sync=line executed PROFILE=$(PROFILE)
+	  --output-sync=line executed PROFILE=$(PROFILE) STAMPED=1
 	@echo "figures ($(PROFILE)): $(words $(EXECUTED)) notebooks executed into build/executed/$(PROFILE)/"
 
 .PHONY: executed chain

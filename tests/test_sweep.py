@@ -196,6 +196,6 @@ def test_bench_cli_has_the_sweep_options(monkeypatch):
     calls = []
     monkeypatch.setattr(bench, "machine_bench", lambda N: {})
     monkeypatch.setattr(bench, "sweep_bench", lambda *a: calls.append(a) or True)
-    skip = ["--skip", "scan", "basins", "atlas", "widgets", "early"]
+    skip = ["--skip", *(name for name in bench.SECTIONS if name != "sweep")]
     assert bench.main([*skip, "--sweep-omegas", "3", "--sweep-periods", "7"]) == 0
     assert calls == [(3, 7, 256, 4)]
