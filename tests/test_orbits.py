@@ -1,5 +1,3 @@
-import itertools
-
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -10,7 +8,7 @@ from pullin.bounds import theorem_2_1
 from pullin.fates import fate_rule
 from pullin.integrate import map_jacobian, trajectory
 from pullin.integrate.flow import segment_flow, segment_flows, stack_segments
-from pullin.integrate.schemes import tables
+from pullin.integrate.schemes import DEFAULT_SCHEME, tables
 from pullin.orbits import (
     OrbitKind,
     OrbitNotFound,
@@ -22,6 +20,7 @@ from pullin.orbits import (
     multipliers,
     recurrence_period,
 )
+from pullin.orbits.shooting import shooting_pieces
 from pullin.reference import rhs
 
 
@@ -105,9 +104,8 @@ def test_segment_flows_are_segment_flow_to_the_last_bit(paper, steps, q):
     """One kernel call for every shooting segment (unequal pieces when q does not divide N)
     gives each segment's image and Jacobian exactly as a call per segment does, from given
     start states and chained from Z[0]; chained over a whole period it is P and DP."""
-    tab, rule = tables(paper, steps), fate_rule(paper)
-    cuts = [round(i * steps / q) for i in range(q + 1)]
-    pieces = [tab.segment(a, b) for a, b in itertools.pairwise(cuts)]
+    rule = fate_rule(paper)
+    pieces = shooting_pieces(paper, steps, DEFAULT_SCHEME, q)
     stacked = stack_segments(pieces)
     Z = np.random.default_rng(3).uniform(-0.2, 0.2, (2 * q, 2))
     images, jacs, failed = segment_flows(paper, stacked, Z, rule)
