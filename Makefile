@@ -8,6 +8,8 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 UV_VERSION := 0.13.15
+TOOLS := build/tools
+UV := $(TOOLS)/bin/uv
 
 # numba compiles once and caches in the project, not in site-packages
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
@@ -25,8 +27,10 @@ $(error PROFILE=$(PROFILE) is unknown: the profiles are the folders of params/: 
 endif
 NOTEBOOKS := $(basename $(notdir $(wildcard notebooks/[0-9][0-9]_*.py)))
 # the longest notebooks first (paper profile, measured), so that `make figures`' jobs end
-# together; 07 early, because 09 reads its atlas tiles and waits for it (the chain below)
-FIRST := 08 07 09 04 05 06 02 01
+# together; 04 beside 08 and 07 after 04, so that 07 loads the chaos kernel that 08 compiled
+# (started beside 08, it compiled the same kernel at the same time: 27 s of CPU twice); 09
+# reads 07's atlas tiles and waits for it (the chain below)
+FIRST := 08 04 07 09 05 06 02 01
 ORDERED := $(foreach n,$(FIRST),$(filter $(n)_%,$(NOTEBOOKS))) $(filter-out $(FIRST:%=%_%),$(NOTEBOOKS))
 EXECUTED := $(ORDERED:%=build/executed/$(PROFILE)/%.ipynb)
 # `make figures` runs 07 and 09 as one job, 09 the moment 07 ends: a parallel make passes
@@ -51,11 +55,21 @@ help: ## list the targets
 
 env: $(STAMP) ## create .venv from environment.lock (hash-checked) and install pullin; redone when the lock changes
 
-$(STAMP): environment.lock pyproject.toml
+# uv creates the env and installs the lock, downloading and unpacking in parallel (measured on
+# a 2-core AMD EPYC with an empty cache: the lock's packages in 8.5 s, where pip took 86 s, and
+# the venv, without pip, in under 1 s, where `python -m venv` took 7.8 s); uv itself comes
+# hash-checked from tools.lock, installed by the system's pip into build/tools
+export UV_PYTHON_DOWNLOADS := never
+$(UV): tools.lock
+	rm -rf $(TOOLS)
+	$(PYTHON) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps --target $(TOOLS) -r tools.lock
+	touch $@
+
+$(STAMP): environment.lock pyproject.toml tools.lock | $(UV)
 	rm -rf $(VENV)
-	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check --require-hashes --no-deps -r environment.lock
-	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(UV) venv --quiet --python $(PYTHON) --python-preference only-system $(VENV)
+	$(UV) pip install --quiet --python $(PY) --link-mode copy --require-hashes --no-deps -r environment.lock
+	$(UV) pip install --quiet --python $(PY) --link-mode copy --no-deps --no-build-isolation -e .
 	$(PY) -m ipykernel install --sys-prefix --name pullin --display-name "Python (pullin)" >/dev/null
 	$(PY) -m pullin.paper.lab settings
 	$(PY) -c "import numba, numpy, pullin; print('env ok: numba', numba.__version__, 'numpy', numpy.__version__)"
@@ -134,11 +148,13 @@ lint: env ## ruff check and format check
 	$(VENV)/bin/ruff check src tests notebooks
 	$(VENV)/bin/ruff format --check src tests notebooks
 
-lock: requirements.in ## regenerate environment.lock from requirements.in (Python 3.11, Linux, with hashes)
+lock: requirements.in ## regenerate environment.lock from requirements.in and tools.lock (uv==UV_VERSION) (Python 3.11, Linux, with hashes)
 	$(PYTHON) -m venv build/locktools
 	build/locktools/bin/pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
 	build/locktools/bin/uv pip compile requirements.in --python-version 3.11 \
 	  --python-platform x86_64-unknown-linux-gnu --generate-hashes --quiet -o environment.lock
+	echo uv==$(UV_VERSION) | build/locktools/bin/uv pip compile - --universal \
+	  --python-version 3.11 --generate-hashes --quiet -o tools.lock
 
 clean: ## remove the env, build outputs and numba's cache
 	rm -rf $(VENV) build .numba_cache .pytest_cache .ruff_cache src/*.egg-info

@@ -4,6 +4,7 @@ the step; the amplitude of a pull-in is capped at the plate."""
 
 import math
 from decimal import Decimal, localcontext
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -12,7 +13,15 @@ from scipy.optimize import brentq
 from pullin import Fate, Params, fate_rule, scan
 
 # _equilibria (private) is tested directly: the trap's proof rests on its roots
-from pullin.fates import ROOT_SEPARATION, VELOCITY_PULL_IN_X, _equilibria, initial_fates
+from pullin.fates import (
+    ROOT_SEPARATION,
+    VELOCITY_PULL_IN_X,
+    _equilibria,
+    _integer_coefficients,
+    _sign_at,
+    _sturm_count,
+    initial_fates,
+)
 from pullin.model import restoring_force
 from pullin.reference import dop853_fate
 
@@ -352,3 +361,51 @@ def test_equilibria_with_a_cubic_term_match_a_decimal_scan(alpha, cubic):
             assert got is not None and len(got) == len(exact), (V2, side)
             for r, e in zip(got, exact, strict=True):
                 assert abs(Decimal(r) - e) <= _root_tolerance(alpha, cubic, V2, e)
+
+
+def _from_roots(real_roots, complex_pairs, lead):
+    """lead * prod (x - r) * prod (x^2 - 2 a x + a^2 + b^2), in Fractions (highest first)."""
+    coeffs = [Fraction(lead)]
+    factors = [[Fraction(1), -Fraction(r)] for r in real_roots]
+    factors += [
+        [Fraction(1), -2 * Fraction(a), Fraction(a) ** 2 + Fraction(b) ** 2]
+        for a, b in complex_pairs
+    ]
+    for f in factors:
+        out = [Fraction(0)] * (len(coeffs) + len(f) - 1)
+        for i, c in enumerate(coeffs):
+            for j, d in enumerate(f):
+                out[i + j] += c * d
+        coeffs = out
+    return coeffs
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_integer_sturm_count_counts_known_roots(seed):
+    """The integer Sturm sequence (private; _equilibria's proof) against polynomials built from
+    their roots: float real roots (exact dyadic rationals, one of them double), complex pairs
+    with |Im| >= 1e-3, a leading coefficient of either sign, degree 3-7. The number of
+    distinct roots in (lo, hi] is known exactly; so is the sign at any x (the factored form,
+    in Fractions)."""
+    rng = np.random.default_rng(seed)
+    for _ in range(40):
+        real = [float(r) for r in rng.uniform(-2, 1, rng.integers(1, 4))]
+        real += [real[0]] if rng.random() < 0.3 else []
+        pairs = [
+            (float(rng.uniform(-2, 1)), float(rng.uniform(1e-3, 1)))
+            for _ in range(rng.integers(0, 2))
+        ]
+        lead = float(rng.choice([-1, 1]) * rng.uniform(0.1, 10))
+        exact = _integer_coefficients(_from_roots(real, pairs, lead))
+        for lo, hi in ((-math.inf, 0.0), (0.0, 1.0), (-0.7, 0.3), (-math.inf, 5.0)):
+            if lo in real or hi in real:
+                continue
+            expected = len({r for r in real if lo < r <= hi})
+            assert _sturm_count(exact, lo, hi) == expected, (real, pairs, lead, lo, hi)
+        for x in (*rng.uniform(-3, 2, 5), real[0]):
+            value = Fraction(lead)
+            for r in real:
+                value *= Fraction(float(x)) - Fraction(r)
+            for a, b in pairs:
+                value *= (Fraction(float(x)) - Fraction(a)) ** 2 + Fraction(b) ** 2
+            assert _sign_at(exact, float(x)) == (value > 0) - (value < 0)

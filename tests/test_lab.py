@@ -35,6 +35,7 @@ COPIED = (
     "params",
     "src",
     "environment.lock",
+    "tools.lock",
     "pyproject.toml",
     "jupytext.toml",
 )
@@ -54,9 +55,11 @@ def project(tmp_path):
         else:
             shutil.copy2(source, target)
     (tmp_path / ".venv").symlink_to(ROOT / ".venv")
+    (tmp_path / "build").mkdir()
+    (tmp_path / "build" / "tools").symlink_to(ROOT / "build" / "tools")  # uv, the installer
     # the environment is current: what it was built from is older than its stamp
     installed = (ROOT / ".venv" / ".installed").stat().st_mtime
-    for name in ("environment.lock", "pyproject.toml"):
+    for name in ("environment.lock", "tools.lock", "pyproject.toml"):
         os.utime(tmp_path / name, (installed - 60, installed - 60))
     _make(tmp_path, "-n", "help")  # reading the Makefile writes the stamps
     stamps = sorted((tmp_path / "build" / "stamps" / "quick").glob("*.digest"))

@@ -109,36 +109,58 @@ def _max_restoring_force(params: Params, lo: float) -> float:
     return max(0.0, max(values)) * (1 + 1e-12) + 1e-15
 
 
-def _horner(coeffs, x):
-    """The polynomial ``coeffs`` (highest first) at x, in x's arithmetic (exact for Fractions)."""
-    value = 0 * x
-    for c in coeffs:
-        value = value * x + c
-    return value
+def _integer_coefficients(coeffs: list[Fraction]) -> list[int]:
+    """The polynomial ``coeffs`` (exact rationals, highest first) times the least common
+    multiple of their denominators: integers, with the same roots and the same signs."""
+    scale = math.lcm(*(c.denominator for c in coeffs))
+    return [int(c * scale) for c in coeffs]
 
 
-def _sturm_count(coeffs: list[Fraction], lo: float, hi: float) -> int:
-    """Distinct real roots of the polynomial in (lo, hi] by Sturm's theorem, in rational
-    arithmetic (exact); lo may be -inf; neither end may be a root. A repeated root ends the
+def _primitive(coeffs: list[int]) -> list[int]:
+    """``coeffs`` divided by the gcd of their magnitudes (a positive number: signs kept)."""
+    g = math.gcd(*coeffs)
+    return [c // g for c in coeffs] if g > 1 else coeffs
+
+
+def _sign_at(coeffs: list[int], x: float) -> int:
+    """The sign (-1, 0 or 1) of the integer polynomial ``coeffs`` (highest first) at x, exactly:
+    with x = n / q (q > 0, ``float.as_integer_ratio``), q^d P(x) = sum c_i n^(d-i) q^i has the
+    sign of P(x); at x = -inf, the sign of the leading term."""
+    if x == -math.inf:
+        value = coeffs[0] * (-1) ** (len(coeffs) - 1)
+    else:
+        n, q = float(x).as_integer_ratio()
+        value, power = 0, 1
+        for c in coeffs:
+            value = value * n + c * power
+            power *= q
+    return (value > 0) - (value < 0)
+
+
+def _sturm_count(coeffs: list[int], lo: float, hi: float) -> int:
+    """Distinct real roots of the integer polynomial in (lo, hi] by Sturm's theorem, exactly;
+    lo may be -inf; neither end may be a root. The sequence stays in integers: each remainder
+    is formed times a power of |leading coefficient| and divided by the gcd of its
+    coefficients, both positive, so every member has the sign of the rational one at every x
+    and the count is the same (and 5-10x cheaper than in Fractions). A repeated root ends the
     sequence at the gcd, which leaves the count of distinct roots unchanged."""
-    seq = [coeffs, [c * (len(coeffs) - 1 - i) for i, c in enumerate(coeffs[:-1])]]
+    degree = len(coeffs) - 1
+    seq = [coeffs, _primitive([c * (degree - i) for i, c in enumerate(coeffs[:-1])])]
     while len(seq[-1]) > 1:
-        u, v = list(seq[-2]), seq[-1]
-        while len(u) >= len(v):  # u mod v
-            q = u[0] / v[0]
-            u = [a - q * b for a, b in zip(u[1:], v[1:] + [0] * (len(u) - len(v)), strict=True)]
+        u, v = seq[-2], seq[-1]
+        lead, sign = abs(v[0]), (1 if v[0] > 0 else -1)
+        while len(u) >= len(v):  # u mod v, times lead^k
+            q = sign * u[0]
+            pad = v[1:] + [0] * (len(u) - len(v))
+            u = [lead * a - q * b for a, b in zip(u[1:], pad, strict=True)]
         while u and u[0] == 0:
-            u.pop(0)
+            u = u[1:]
         if not u:
             break
-        seq.append([-c for c in u])
+        seq.append(_primitive([-c for c in u]))
 
     def changes(x):
-        if x == -math.inf:
-            values = [q[0] * (-1) ** (len(q) - 1) for q in seq]
-        else:
-            values = [_horner(q, Fraction(x)) for q in seq]
-        signs = [value > 0 for value in values if value != 0]
+        signs = [s for s in (_sign_at(q, x) for q in seq) if s != 0]
         return sum(a != b for a, b in itertools.pairwise(signs))
 
     return changes(lo) - changes(hi)
@@ -160,15 +182,17 @@ def _equilibria(alpha: float, cubic: float, V2: float, side: int) -> tuple[float
     brackets are disjoint), and Sturm's theorem counts as many distinct roots on the side as
     there are brackets, so each bracket holds one root and there are no others.
 
-    Cached: the roots depend on these four numbers only, not on omega or c, and the rational
-    arithmetic costs about 2 ms a call (a continuation in omega asked for the same roots at
-    every point)."""
+    The proof runs on P times the lcm of its denominators (``_integer_coefficients``: integer
+    arithmetic, 0.3 ms a call where Fractions took 0.8-2 ms; 3400 inputs gave the same
+    answers both ways). Cached: the roots depend on these four numbers only, not on omega or
+    c (a continuation in omega asked for the same roots at every point)."""
     a, k = Fraction(side * alpha), Fraction(cubic)
     coeffs = [k, -2 * k - a, k + 2 * a + 1, -a - 2, Fraction(1), -Fraction(V2)]
     while coeffs[0] == 0:
         coeffs.pop(0)
     if V2 == 0:  # the root x = 0 of h lies on neither side: divide it out
         coeffs.pop()
+    exact = _integer_coefficients(coeffs)
     lo, hi = (0.0, 1.0) if side == 1 else (-math.inf, 0.0)
     z = np.roots([float(c) for c in coeffs])
     scale = np.maximum(1.0, np.abs(z))
@@ -190,11 +214,10 @@ def _equilibria(alpha: float, cubic: float, V2: float, side: int) -> tuple[float
         d = ROOT_SEPARATION / 4 * max(1.0, abs(x))
         if not lo < x < hi or (roots and x - roots[-1] <= ROOT_SEPARATION * max(1.0, abs(x))):
             return None
-        ends = (Fraction(max(lo, x - d)), Fraction(min(hi, x + d)))
-        if _horner(coeffs, ends[0]) * _horner(coeffs, ends[1]) >= 0:
+        if _sign_at(exact, max(lo, x - d)) * _sign_at(exact, min(hi, x + d)) >= 0:
             return None
         roots.append(float(x))
-    if _sturm_count(coeffs, lo, hi) != len(roots):
+    if _sturm_count(exact, lo, hi) != len(roots):
         return None
     return tuple(roots)
 
