@@ -8,6 +8,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 UV_VERSION := 0.13.15
+PIP_VERSION := 23.2.1
 TOOLS := build/tools
 UV := $(TOOLS)/bin/uv
 
@@ -57,8 +58,8 @@ env: $(STAMP) ## create .venv from environment.lock (hash-checked) and install p
 
 # uv creates the env and installs the lock, downloading and unpacking in parallel (measured on
 # a 2-core AMD EPYC with an empty cache: the lock's packages in 8.5 s, where pip took 86 s, and
-# the venv, without pip, in under 1 s, where `python -m venv` took 7.8 s); uv itself comes
-# hash-checked from tools.lock, installed by the system's pip into build/tools
+# the venv in under 1 s, where `python -m venv` took 7.8 s); uv itself, and the venv's pip,
+# come hash-checked from tools.lock (uv installed by the system's pip into build/tools)
 export UV_PYTHON_DOWNLOADS := never
 $(UV): tools.lock
 	rm -rf $(TOOLS)
@@ -68,7 +69,7 @@ $(UV): tools.lock
 $(STAMP): environment.lock pyproject.toml tools.lock | $(UV)
 	rm -rf $(VENV)
 	$(UV) venv --quiet --python $(PYTHON) --python-preference only-system $(VENV)
-	$(UV) pip install --quiet --python $(PY) --link-mode copy --require-hashes --no-deps -r environment.lock
+	$(UV) pip install --quiet --python $(PY) --link-mode copy --require-hashes --no-deps -r environment.lock -r tools.lock
 	$(UV) pip install --quiet --python $(PY) --link-mode copy --no-deps --no-build-isolation -e .
 	$(PY) -m ipykernel install --sys-prefix --name pullin --display-name "Python (pullin)" >/dev/null
 	$(PY) -m pullin.paper.lab settings
@@ -79,7 +80,7 @@ $(STAMP): environment.lock pyproject.toml tools.lock | $(UV)
 # the notebooks' quick run shared by test_notebooks.py and test_report.py (tests/conftest.py)
 TEST_WORKERS ?= 2
 test: env browser ghostscript ## run the test suite (small grids, 2 workers; builds the env, installs chromium and ghostscript if missing)
-	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup --durations=25
 
 # the end-to-end tests drive Debian's chromium (playwright from the lock downloads no browser)
 browser: ## install Debian's chromium for the browser tests if it is missing (apt-get; root or sudo)
@@ -148,12 +149,12 @@ lint: env ## ruff check and format check
 	$(VENV)/bin/ruff check src tests notebooks
 	$(VENV)/bin/ruff format --check src tests notebooks
 
-lock: requirements.in ## regenerate environment.lock from requirements.in and tools.lock (uv==UV_VERSION) (Python 3.11, Linux, with hashes)
+lock: requirements.in ## regenerate environment.lock from requirements.in, and tools.lock (uv and pip) (Python 3.11, Linux, with hashes)
 	$(PYTHON) -m venv build/locktools
 	build/locktools/bin/pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
 	build/locktools/bin/uv pip compile requirements.in --python-version 3.11 \
 	  --python-platform x86_64-unknown-linux-gnu --generate-hashes --quiet -o environment.lock
-	echo uv==$(UV_VERSION) | build/locktools/bin/uv pip compile - --universal \
+	printf 'uv==$(UV_VERSION)\npip==$(PIP_VERSION)\n' | build/locktools/bin/uv pip compile - --universal \
 	  --python-version 3.11 --generate-hashes --quiet -o tools.lock
 
 clean: ## remove the env, build outputs and numba's cache
