@@ -80,7 +80,7 @@ $(STAMP): environment.lock pyproject.toml tools.lock | $(UV)
 # the notebooks' quick run shared by test_notebooks.py and test_report.py (tests/conftest.py)
 TEST_WORKERS ?= 2
 test: env browser ghostscript ## run the test suite (small grids, 2 workers; builds the env, installs chromium and ghostscript if missing)
-	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup --durations=25
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup --no-loadscope-reorder --durations=25
 
 # the end-to-end tests drive Debian's chromium (playwright from the lock downloads no browser)
 browser: ## install Debian's chromium for the browser tests if it is missing (apt-get; root or sudo)

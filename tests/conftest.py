@@ -48,11 +48,19 @@ def quick_run(tmp_path_factory):
     return base, errors
 
 
+QUICK_RUN_FILES = ("test_notebooks.py", "test_report.py")
+
+
 def pytest_collection_modifyitems(config, items):
-    """Under pytest-xdist (``make test``: -n 2 --dist loadgroup) each test file runs on one
-    worker, so its module fixtures are computed once; the tests of the quick run
-    (test_notebooks.py, test_report.py) share one worker and one ``quick_run``."""
+    """Under pytest-xdist (``make test``: -n 2 --dist loadgroup --no-loadscope-reorder) each
+    test file runs on one worker, so its module fixtures are computed once; the tests of the
+    quick run (test_notebooks.py, test_report.py) share one worker and one ``quick_run``, and
+    come first: the largest group (about 250 s of the suite's 680 on 2 cores), it starts at
+    once and the other worker takes the files one by one meanwhile (xdist's default order,
+    by number of tests, had left a 90 s file for the end: 376 s on one worker, 305 on the
+    other)."""
     for item in items:
         name = item.path.name
-        group = "quick_run" if name in ("test_notebooks.py", "test_report.py") else name
+        group = "quick_run" if name in QUICK_RUN_FILES else name
         item.add_marker(pytest.mark.xdist_group(group))
+    items.sort(key=lambda item: item.path.name not in QUICK_RUN_FILES)  # stable
