@@ -51,6 +51,15 @@ class Theorem21Check:
     pull_in_fraction: float
 
 
+def orbit_guesses(
+    params: Params, guesses: int = 25, guess_range: tuple[float, float] = (-0.5, 0.98)
+) -> np.ndarray:
+    """The starts of ``check_theorem_2_1``'s search for T-periodic orbits: the averaged
+    equilibria, then ``guesses`` points (x, 0) equally spaced over ``guess_range``."""
+    line = np.column_stack([np.linspace(*guess_range, guesses), np.zeros(guesses)])
+    return np.vstack([equilibrium_guesses(params), line])
+
+
 def check_theorem_2_1(
     params: Params,
     *,
@@ -70,8 +79,7 @@ def check_theorem_2_1(
     within ~3 % of the plate has multipliers 1e20-1e40. The pull-in fraction is over a ``grid``
     x ``grid`` grid of x_range x v_range after ``periods`` periods."""
     th = theorem_2_1(params.restoring_force, params.V_min, params.V_max)
-    line = np.column_stack([np.linspace(*guess_range, guesses), np.zeros(guesses)])
-    orbits = find_orbits(params, 1, np.vstack([equilibrium_guesses(params), line]))
+    orbits = find_orbits(params, 1, orbit_guesses(params, guesses, guess_range))
     x_l = float(th.upper_roots[0]) if th.upper_roots.size else math.nan
     above = th.lower_roots[th.lower_roots >= x_l] if th.upper_roots.size else []
     x_u = float(above[0]) if len(above) else math.nan

@@ -584,7 +584,8 @@ def shooting_bench(repeats: int = 300, voltages: int = 6) -> bool:
     bit-identical); and ``find_orbits`` from the averaged equilibria and 20 guesses on v = 0
     (``check_theorem_2_1``'s search) at ``voltages`` lambdas of the graphene spring."""
     from ..integrate.flow import segment_flow, segment_flows, stack_segments
-    from ..orbits.shooting import equilibrium_guesses, find_orbit, find_orbits, shooting_pieces
+    from ..orbits.shooting import find_orbit, find_orbits, shooting_pieces
+    from ..theorems import orbit_guesses
 
     p, rule = SECTION4, fate_rule(SECTION4)
     orbit = find_orbit(p, 1, (0.0, 0.0))  # compiles (or loads) both kernels
@@ -605,11 +606,10 @@ def shooting_bench(repeats: int = 300, voltages: int = 6) -> bool:
     for _ in range(repeats):
         [segment_flow(p, piece, *z, rule) for piece, z in zip(pieces, Z, strict=True)]
     t_loop = (time.perf_counter() - start) / repeats
-    line = np.column_stack([np.linspace(-0.5, 0.98, 20), np.zeros(20)])
     start, found = time.perf_counter(), 0
     for lam in np.linspace(0.1, 0.8, voltages):
         q = Params.from_lambda_delta(0.5, float(lam), 0.3, 1.3)
-        found += len(find_orbits(q, 1, np.vstack([equilibrium_guesses(q), line])))
+        found += len(find_orbits(q, 1, orbit_guesses(q, 20)))
     t_search = (time.perf_counter() - start) / voltages
     print(
         f"9. multiple shooting ({Z.shape[0]} segments of N = {orbit.steps_per_period}): one "
