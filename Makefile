@@ -149,12 +149,11 @@ lint: env ## ruff check and format check
 	$(VENV)/bin/ruff check src tests notebooks
 	$(VENV)/bin/ruff format --check src tests notebooks
 
-lock: requirements.in ## regenerate environment.lock from requirements.in, and tools.lock (uv and pip) (Python 3.11, Linux, with hashes)
-	$(PYTHON) -m venv build/locktools
-	build/locktools/bin/pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
-	build/locktools/bin/uv pip compile requirements.in --python-version 3.11 \
+# with the hash-checked uv of `make env` (the lock it writes pins UV_VERSION from then on)
+lock: requirements.in | $(UV) ## regenerate environment.lock from requirements.in, and tools.lock (uv and pip) (Python 3.11, Linux, with hashes)
+	$(UV) pip compile requirements.in --python-version 3.11 \
 	  --python-platform x86_64-unknown-linux-gnu --generate-hashes --quiet -o environment.lock
-	printf 'uv==$(UV_VERSION)\npip==$(PIP_VERSION)\n' | build/locktools/bin/uv pip compile - --universal \
+	printf 'uv==$(UV_VERSION)\npip==$(PIP_VERSION)\n' | $(UV) pip compile - --universal \
 	  --python-version 3.11 --generate-hashes --quiet -o tools.lock
 
 clean: ## remove the env, build outputs and numba's cache
